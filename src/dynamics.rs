@@ -1,0 +1,1 @@
+//! Time integration of the wet modal equations (a + A) p̈ + d ṗ + c p = f.

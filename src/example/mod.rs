@@ -1,0 +1,1 @@
+//! Bundled examples: the 171 m container ship of the reference paper.

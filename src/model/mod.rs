@@ -1,0 +1,191 @@
+//! The wetmodes model: a wetted-surface mesh, the dry (in vacuo) modes of the structure, and the
+//! fluid, read from and written to the `wetmodes-model` JSON interchange format and validated.
+//!
+//! Units are SI throughout: lengths in m, density in kg/m³, frequencies in Hz, generalized masses
+//! in kg·m² (mode shapes are scaled so that the principal coordinates p are dimensionless).
+//!
+//! A [`Model`] can only be obtained through [`Model::from_json`], [`Model::from_file`] or
+//! [`Model::new`], all of which validate it, so code downstream (BEM, wet analysis, FMU) may rely
+//! on every invariant checked in [`validate`].
+
+mod mesh;
+mod modes;
+mod validate;
+
+use std::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+pub use mesh::{Mesh, Panel};
+pub use modes::DryMode;
+
+/// The value of the `format` field of a model file.
+pub const FORMAT: &str = "wetmodes-model";
+/// The version of the model format this build reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The fluid around the body.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fluid {
+    /// Fluid density ρ in kg/m³.
+    pub density: f64,
+    /// Height of the free surface in m, with the fluid below it (φ = 0 on the plane
+    /// z = free_surface_z, the infinite-frequency limit). `None` means unbounded fluid.
+    pub free_surface_z: Option<f64>,
+}
+
+/// A validated model: mesh, dry modes and fluid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// Short name of the model (used as the FMU's modelName).
+    pub name: String,
+    /// Free text describing the model.
+    pub description: String,
+    pub fluid: Fluid,
+    pub mesh: Mesh,
+    /// The dry modes; every shape has one displacement per mesh node.
+    pub modes: Vec<DryMode>,
+}
+
+/// Why a model was rejected. The message names the source (file), the item and what is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError {
+    /// Where the model came from: a file path, or a description such as "generated model".
+    pub source: String,
+    /// What is wrong, naming the item (e.g. "panel 812 has a repeated node").
+    pub message: String,
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.source, self.message)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// The model file exactly as it is written, before validation.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelFile {
+    format: String,
+    version: u32,
+    name: String,
+    description: String,
+    fluid: Fluid,
+    mesh: Mesh,
+    modes: Vec<DryMode>,
+}
+
+impl Model {
+    /// Builds and validates a model from its parts. `source` names it in error messages.
+    pub fn new(
+        source: &str,
+        name: String,
+        description: String,
+        fluid: Fluid,
+        mesh: Mesh,
+        modes: Vec<DryMode>,
+    ) -> Result<Model, ModelError> {
+        let model = Model {
+            name,
+            description,
+            fluid,
+            mesh,
+            modes,
+        };
+        validate::validate(&model).map_err(|message| ModelError {
+            source: source.to_string(),
+            message,
+        })?;
+        Ok(model)
+    }
+
+    /// Parses and validates a model from JSON text. `source` names it in error messages.
+    pub fn from_json(text: &str, source: &str) -> Result<Model, ModelError> {
+        let error = |message: String| ModelError {
+            source: source.to_string(),
+            message,
+        };
+        // Check format and version first, so that a file of another kind gets that answer
+        // rather than a complaint about its first unexpected field.
+        let header: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| error(format!("not valid JSON: {e}")))?;
+        match header.get("format").and_then(|f| f.as_str()) {
+            Some(FORMAT) => {}
+            Some(other) => {
+                return Err(error(format!(
+                    "unknown format \"{other}\" (expected \"{FORMAT}\")"
+                )));
+            }
+            None => {
+                return Err(error(format!(
+                    "missing \"format\": \"{FORMAT}\" (not a wetmodes model file?)"
+                )));
+            }
+        }
+        match header.get("version").and_then(|v| v.as_u64()) {
+            Some(v) if v == u64::from(FORMAT_VERSION) => {}
+            Some(v) => {
+                return Err(error(format!(
+                    "unsupported format version {v} (this wetmodes reads version {FORMAT_VERSION})"
+                )));
+            }
+            None => return Err(error("missing or non-integer \"version\"".to_string())),
+        }
+        let file: ModelFile = serde_json::from_value(header)
+            .map_err(|e| error(format!("does not match the model format: {e}")))?;
+        Model::new(
+            source,
+            file.name,
+            file.description,
+            file.fluid,
+            file.mesh,
+            file.modes,
+        )
+    }
+
+    /// Reads and validates a model file.
+    pub fn from_file(path: &Path) -> Result<Model, ModelError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError {
+            source: source.clone(),
+            message: format!("cannot read the file: {e}"),
+        })?;
+        Model::from_json(&text, &source)
+    }
+
+    /// Writes the model in the `wetmodes-model` JSON format (compact, one line).
+    pub fn to_json(&self) -> String {
+        let file = ModelFile {
+            format: FORMAT.to_string(),
+            version: FORMAT_VERSION,
+            name: self.name.clone(),
+            description: self.description.clone(),
+            fluid: self.fluid.clone(),
+            mesh: self.mesh.clone(),
+            modes: self.modes.clone(),
+        };
+        serde_json::to_string(&file).expect("a model always serializes")
+    }
+
+    /// Number of dry modes M.
+    pub fn mode_count(&self) -> usize {
+        self.modes.len()
+    }
+
+    /// Generalized masses a_r in kg·m², one per dry mode.
+    pub fn generalized_masses(&self) -> Vec<f64> {
+        self.modes.iter().map(|m| m.generalized_mass).collect()
+    }
+
+    /// Generalized stiffnesses c_r = (2π f_r)² a_r in N·m, one per dry mode.
+    pub fn generalized_stiffnesses(&self) -> Vec<f64> {
+        self.modes
+            .iter()
+            .map(DryMode::generalized_stiffness)
+            .collect()
+    }
+}
