@@ -1,0 +1,1 @@
+//! Analytic test bodies with known added mass: meshes and mode shapes.
