@@ -1,0 +1,288 @@
+//! Assembly of the collocation system at the mesh nodes (the paper's eq. 12).
+//!
+//! With n the normal out of the body into the fluid and q = ∂φ/∂n, Green's identity over the
+//! fluid (whose outward normal on S is −n) gives at a node ξ of S
+//!
+//!   c(ξ) φ(ξ) − ∫_S φ ∂G/∂n_x dS + ... = −∫_S G q dS,  i.e.  c φ_i − Σ_j H_ij φ_j = b_i,
+//!
+//! H_ij = ∫_S N_j ∂G(x, ξ_i)/∂n_x dS, b_i = −Σ_e ∫_e G(x, ξ_i) (Σ_j N_j u_j)·n_e dS, where c(ξ)
+//! is the fraction of a small sphere about ξ that lies in the fluid (½ on smooth surface, ¾ at a
+//! convex right-angled edge, ⅞ at a convex corner). Check: a sphere heaving with unit speed has
+//! φ = −R³ cos θ/(2r²), q = cos θ = n_z on r = R.
+//!
+//! The free term and the singular part of the diagonal come from the constant-potential identity
+//! on the closed surface S ∪ S̄ (the body and its images, all with the plus sign, free-space
+//! kernel): ∫_{S∪S̄} ∂G0(x, ξ)/∂n_x dS = −(1 − c(ξ)), so c_i = 1 + Σ_j H⁺_ij with H⁺ the
+//! double-layer coefficients of all image terms taken with σ = +1. The diagonal of the system
+//! c_i − H_ii = 1 + Σ_j H⁺_ij − H_ii then never needs the singular self-term on its own (it
+//! cancels).
+//!
+//! Every row is divided by its diagonal (a Jacobi scaling that leaves the solution unchanged and
+//! clusters the spectrum for the iterative solver).
+
+use rayon::prelude::*;
+
+use crate::model::{DryMode, Mesh};
+
+use super::BemError;
+use super::element::{Element, Sample, distance, dot};
+use super::kernel::{INV_4PI, Image};
+use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
+
+/// Elements farther than this many element sizes from the source point use the 2 × 2 rule.
+const FAR_RATIO: f64 = 4.0;
+/// Elements between [`NEAR_RATIO`] and [`FAR_RATIO`] sizes away use the 4 × 4 rule; nearer ones
+/// are subdivided (in the parameter square) until every piece is that far.
+const NEAR_RATIO: f64 = 2.0;
+/// Subdivision levels at most (a piece is then 1/256 of the element).
+const MAX_DEPTH: usize = 8;
+/// Gauss points per direction of each Duffy triangle for the element that holds the node.
+const DUFFY_ORDER: usize = 8;
+
+/// The quadrature rules and the precomputed samples of every element.
+pub(crate) struct Discretization {
+    pub elements: Vec<Element>,
+    far: Vec<Vec<Sample>>,
+    near: Vec<Vec<Sample>>,
+    near_rule: Vec<Point>,
+    duffy: [Vec<Point>; 4],
+    /// The elements that hold each node, with the corner the node is at.
+    node_elements: Vec<Vec<(usize, usize)>>,
+}
+
+impl Discretization {
+    pub fn new(mesh: &Mesh) -> Discretization {
+        let elements: Vec<Element> = (0..mesh.panels.len())
+            .map(|p| Element::new(mesh, p))
+            .collect();
+        let far_rule = gauss_square(2);
+        let near_rule = gauss_square(4);
+        let far = elements
+            .iter()
+            .map(|e| e.samples(&far_rule, 0.0, 0.0, 1.0))
+            .collect();
+        let near = elements
+            .iter()
+            .map(|e| e.samples(&near_rule, 0.0, 0.0, 1.0))
+            .collect();
+        let corner_rule = duffy_corner(DUFFY_ORDER);
+        let duffy = [0, 1, 2, 3].map(|c| duffy_at(c, &corner_rule));
+        let mut node_elements = vec![Vec::new(); mesh.nodes.len()];
+        for (index, e) in elements.iter().enumerate() {
+            for corner in 0..4 {
+                // A triangle's node 3 appears twice; list it once, at corner 2.
+                if corner == 3 && e.is_triangle() {
+                    continue;
+                }
+                node_elements[e.nodes[corner]].push((index, corner));
+            }
+        }
+        Discretization {
+            elements,
+            far,
+            near,
+            near_rule,
+            duffy,
+            node_elements,
+        }
+    }
+}
+
+/// The assembled, row-scaled system for the unknown (non-waterline) nodes.
+pub(crate) struct System {
+    /// n × n, row-major: row i is the equation collocated at unknown i.
+    pub matrix: Vec<f64>,
+    /// n × M, row-major: one right-hand side per mode.
+    pub rhs: Vec<f64>,
+    /// The free term c(ξ_i) of every unknown's node.
+    pub free_terms: Vec<f64>,
+}
+
+/// Integrals of one element against one source point, accumulated per element node.
+#[derive(Default)]
+struct Accumulator {
+    /// Σ σ ∫ N_a ∂G0/∂n dS per corner.
+    double_layer: [f64; 4],
+    /// Σ ∫ ∂G0/∂n dS with every σ = +1 (the closed-surface identity; Σ_a N_a = 1).
+    closed: f64,
+    /// Σ σ ∫ N_a G0 n dS per corner (a vector: dotted with the nodal velocity later).
+    single_layer: [[f64; 3]; 4],
+}
+
+impl Accumulator {
+    fn add(&mut self, samples: &[Sample], y: [f64; 3], sign: f64) {
+        for smp in samples {
+            let d = [smp.x[0] - y[0], smp.x[1] - y[1], smp.x[2] - y[2]];
+            let inv_r = 1.0 / dot(d, d).sqrt();
+            let g = INV_4PI * inv_r;
+            let dg = -g * inv_r * inv_r * dot(d, smp.normal);
+            self.closed += dg;
+            for a in 0..4 {
+                let n = sign * smp.shape[a];
+                self.double_layer[a] += n * dg;
+                let w = n * g;
+                for k in 0..3 {
+                    self.single_layer[a][k] += w * smp.normal[k];
+                }
+            }
+        }
+    }
+}
+
+/// Adds the element's integrals against the source `y`, choosing the rule by distance.
+fn integrate_regular(
+    disc: &Discretization,
+    index: usize,
+    y: [f64; 3],
+    sign: f64,
+    acc: &mut Accumulator,
+) {
+    let e = &disc.elements[index];
+    let ratio = distance(y, e.centroid) / e.size;
+    if ratio >= FAR_RATIO {
+        acc.add(&disc.far[index], y, sign);
+    } else if ratio >= NEAR_RATIO {
+        acc.add(&disc.near[index], y, sign);
+    } else {
+        subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, acc);
+    }
+}
+
+fn subdivide(
+    disc: &Discretization,
+    e: &Element,
+    y: [f64; 3],
+    sign: f64,
+    [s0, t0, h]: [f64; 3],
+    depth: usize,
+    acc: &mut Accumulator,
+) {
+    let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
+    if depth == MAX_DEPTH || distance(y, center) >= NEAR_RATIO * h * e.size {
+        acc.add(&e.samples(&disc.near_rule, s0, t0, h), y, sign);
+        return;
+    }
+    let half = 0.5 * h;
+    for (ds, dt) in [(0.0, 0.0), (half, 0.0), (0.0, half), (half, half)] {
+        subdivide(disc, e, y, sign, [s0 + ds, t0 + dt, half], depth + 1, acc);
+    }
+}
+
+/// Assembles the system for the unknowns `unknowns` (node indices, in unknown order);
+/// `unknown_of[node]` is the inverse map (None for a waterline node, where φ = 0).
+pub(crate) fn assemble(
+    mesh: &Mesh,
+    disc: &Discretization,
+    images: &[Image],
+    modes: &[DryMode],
+    unknowns: &[usize],
+    unknown_of: &[Option<usize>],
+) -> Result<System, BemError> {
+    let n = unknowns.len();
+    let m = modes.len();
+    let mut matrix = vec![0.0; n * n];
+    let mut rhs = vec![0.0; n * m];
+    let mut free_terms = vec![0.0; n];
+    matrix
+        .par_chunks_mut(n)
+        .zip(rhs.par_chunks_mut(m))
+        .zip(free_terms.par_iter_mut())
+        .enumerate()
+        .try_for_each_init(
+            || vec![0.0; mesh.nodes.len()],
+            |row_h, (i, ((row, b), c))| {
+                let node = unknowns[i];
+                let xi = mesh.nodes[node];
+                row_h.iter_mut().for_each(|v| *v = 0.0);
+                b.iter_mut().for_each(|v| *v = 0.0);
+                let mut closed = 0.0;
+                let holds_node = &disc.node_elements[node];
+                for (index, e) in disc.elements.iter().enumerate() {
+                    for image in images {
+                        let y = image.source(xi);
+                        let mut acc = Accumulator::default();
+                        let corner = (*image == Image::DIRECT)
+                            .then(|| holds_node.iter().find(|(el, _)| *el == index))
+                            .flatten();
+                        let nodes = match corner {
+                            Some(&(_, corner)) => {
+                                // The node is a corner of this element: Duffy from that corner.
+                                let (local, corner) = if e.is_triangle() && corner >= 2 {
+                                    (e.triangle_from(2), 0)
+                                } else {
+                                    (e.clone(), corner)
+                                };
+                                let samples = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
+                                acc.add(&samples, y, 1.0);
+                                local.nodes
+                            }
+                            None => {
+                                integrate_regular(disc, index, y, image.sign, &mut acc);
+                                e.nodes
+                            }
+                        };
+                        closed += acc.closed;
+                        for a in 0..4 {
+                            row_h[nodes[a]] += acc.double_layer[a];
+                            for (r, mode) in modes.iter().enumerate() {
+                                b[r] -= dot(acc.single_layer[a], mode.shape[nodes[a]]);
+                            }
+                        }
+                    }
+                }
+                let free_term = 1.0 + closed;
+                let diagonal = free_term - row_h[node];
+                if !(diagonal.is_finite() && diagonal > 0.0) {
+                    return Err(BemError(format!(
+                        "node {node} at {xi:?}: the collocation equation has diagonal \
+                         {diagonal:e} (degenerate panels around the node?)"
+                    )));
+                }
+                for (j, &h) in row_h.iter().enumerate() {
+                    if let Some(u) = unknown_of[j] {
+                        row[u] = -h / diagonal;
+                    }
+                }
+                row[i] = 1.0;
+                b.iter_mut().for_each(|v| *v /= diagonal);
+                *c = free_term;
+                Ok(())
+            },
+        )?;
+    Ok(System {
+        matrix,
+        rhs,
+        free_terms,
+    })
+}
+
+/// W (nodes × modes, row-major): W_jk = Σ_e ∫_e N_j (u_k · n_e) dS, with u_k interpolated by the
+/// shape functions, so that A_kr = −ρ Σ_j φ_rj W_jk. 2 × 2 Gauss is exact here (the integrand
+/// is of degree 3 in each parameter); 3 × 3 is used for margin on distorted panels.
+pub(crate) fn normal_velocity_moments(
+    disc: &Discretization,
+    modes: &[DryMode],
+    nodes: usize,
+) -> Vec<f64> {
+    let m = modes.len();
+    let rule = gauss_square(3);
+    let mut w = vec![0.0; nodes * m];
+    for e in &disc.elements {
+        for smp in e.samples(&rule, 0.0, 0.0, 1.0) {
+            for (k, mode) in modes.iter().enumerate() {
+                let mut u = [0.0; 3];
+                for b in 0..4 {
+                    let ub = mode.shape[e.nodes[b]];
+                    for d in 0..3 {
+                        u[d] += smp.shape[b] * ub[d];
+                    }
+                }
+                let un = dot(u, smp.normal);
+                for a in 0..4 {
+                    w[e.nodes[a] * m + k] += smp.shape[a] * un;
+                }
+            }
+        }
+    }
+    w
+}

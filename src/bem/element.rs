@@ -1,0 +1,119 @@
+//! Linear isoparametric quadrilaterals (the paper's eq. 10–11) on the parameter square [0, 1]²:
+//! N1 = (1−s)(1−t), N2 = s(1−t), N3 = s t, N4 = (1−s) t for geometry and potential alike.
+//! A triangle (n4 == n3) is the quad with its edge t = 1 collapsed onto node 3; its shape
+//! functions are then exactly the linear (barycentric) ones of the flat triangle, and its
+//! Jacobian vanishes on that edge.
+
+use crate::model::Mesh;
+
+use super::quadrature::Point;
+
+/// The geometry of one panel.
+#[derive(Clone, Debug)]
+pub(crate) struct Element {
+    /// Node indices in panel order.
+    pub nodes: [usize; 4],
+    pub corners: [[f64; 3]; 4],
+    pub centroid: [f64; 3],
+    /// The largest distance between two corners, in m.
+    pub size: f64,
+}
+
+/// The element's data at one quadrature point, the weight folded into `normal`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sample {
+    pub x: [f64; 3],
+    pub shape: [f64; 4],
+    /// (∂x/∂s × ∂x/∂t)·weight: the outward normal times the area element dS, in m².
+    pub normal: [f64; 3],
+}
+
+impl Element {
+    pub fn new(mesh: &Mesh, panel: usize) -> Element {
+        let nodes = mesh.panels[panel];
+        let corners = mesh.corners(panel);
+        let mut centroid = [0.0; 3];
+        for c in &corners {
+            for k in 0..3 {
+                centroid[k] += 0.25 * c[k];
+            }
+        }
+        let mut size: f64 = 0.0;
+        for a in 0..4 {
+            for b in a + 1..4 {
+                size = size.max(distance(corners[a], corners[b]));
+            }
+        }
+        Element {
+            nodes,
+            corners,
+            centroid,
+            size,
+        }
+    }
+
+    /// True if the panel is a triangle (n4 == n3).
+    pub fn is_triangle(&self) -> bool {
+        self.nodes[3] == self.nodes[2]
+    }
+
+    /// The same triangle with its corners renumbered so that its corner `corner` comes first
+    /// (and the collapsed edge lies opposite it). Geometry and shape functions are unchanged,
+    /// since both are linear on a triangle.
+    pub fn triangle_from(&self, corner: usize) -> Element {
+        let order = match corner {
+            0 => [0, 1, 2, 2],
+            1 => [1, 2, 0, 0],
+            _ => [2, 0, 1, 1],
+        };
+        Element {
+            nodes: order.map(|k| self.nodes[k]),
+            corners: order.map(|k| self.corners[k]),
+            centroid: self.centroid,
+            size: self.size,
+        }
+    }
+
+    /// The sample at parameter (s, t) with quadrature weight `weight`.
+    pub fn sample(&self, s: f64, t: f64, weight: f64) -> Sample {
+        let [p1, p2, p3, p4] = self.corners;
+        let shape = [(1.0 - s) * (1.0 - t), s * (1.0 - t), s * t, (1.0 - s) * t];
+        let mut x = [0.0; 3];
+        let mut xs = [0.0; 3];
+        let mut xt = [0.0; 3];
+        for k in 0..3 {
+            x[k] = shape[0] * p1[k] + shape[1] * p2[k] + shape[2] * p3[k] + shape[3] * p4[k];
+            xs[k] = (1.0 - t) * (p2[k] - p1[k]) + t * (p3[k] - p4[k]);
+            xt[k] = (1.0 - s) * (p4[k] - p1[k]) + s * (p3[k] - p2[k]);
+        }
+        let n = cross(xs, xt);
+        Sample {
+            x,
+            shape,
+            normal: [n[0] * weight, n[1] * weight, n[2] * weight],
+        }
+    }
+
+    /// Samples of a rule on the sub-square [s0, s0 + h] × [t0, t0 + h] of the parameter square.
+    pub fn samples(&self, rule: &[Point], s0: f64, t0: f64, h: f64) -> Vec<Sample> {
+        rule.iter()
+            .map(|p| self.sample(s0 + h * p.s, t0 + h * p.t, h * h * p.weight))
+            .collect()
+    }
+}
+
+pub(crate) fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}

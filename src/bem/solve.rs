@@ -1,0 +1,169 @@
+//! Linear solvers for the collocation system K Φ = B with all M right-hand sides together.
+
+use faer::linalg::matmul::matmul;
+use faer::prelude::*;
+use faer::{Accum, Mat, MatRef, Par};
+
+use super::BemError;
+
+/// Most matrix products the iterative solver may spend before it reports failure.
+const MAX_ITERATIONS: usize = 500;
+/// Krylov vectors kept per right-hand side before a restart.
+const RESTART: usize = 60;
+
+/// Solves by dense LU with partial pivoting. `matrix` is n × n row-major, `rhs` n × m row-major;
+/// returns Φ column-major (n × m).
+pub(crate) fn dense_lu(matrix: &[f64], rhs: &[f64], n: usize, m: usize) -> Mat<f64> {
+    // A row-major K is the column-major Kᵀ.
+    let k = MatRef::from_column_major_slice(matrix, n, n).transpose();
+    let b = MatRef::from_column_major_slice(rhs, m, n).transpose();
+    k.partial_piv_lu().solve(b)
+}
+
+/// The Arnoldi state of one right-hand side in restarted GMRES.
+struct Column {
+    basis: Vec<Vec<f64>>,
+    /// Columns of the Hessenberg matrix after the Givens rotations (upper triangular).
+    r: Vec<Vec<f64>>,
+    rotations: Vec<(f64, f64)>,
+    /// The rotated residual vector ‖r0‖ e1.
+    g: Vec<f64>,
+    target: f64,
+}
+
+/// Restarted GMRES for every column of B at once: each iteration multiplies K by one Krylov
+/// vector of every unconverged column in a single matrix–matrix product. Stops each column at
+/// ‖b − K x‖ ≤ `tolerance`·‖b‖. Returns Φ (n × m, column-major) and the number of products.
+pub(crate) fn gmres(
+    matrix: &[f64],
+    rhs: &[f64],
+    n: usize,
+    m: usize,
+    tolerance: f64,
+) -> Result<(Mat<f64>, usize), BemError> {
+    let k = MatRef::from_column_major_slice(matrix, n, n).transpose();
+    let b = MatRef::from_column_major_slice(rhs, m, n)
+        .transpose()
+        .to_owned();
+    let mut x = Mat::<f64>::zeros(n, m);
+    let targets: Vec<f64> = (0..m).map(|j| tolerance * b.col(j).norm_l2()).collect();
+    let mut products = 0;
+    loop {
+        // Residuals of the current iterate (one product).
+        let mut residual = b.clone();
+        matmul(
+            residual.as_mut(),
+            Accum::Add,
+            k,
+            x.as_ref(),
+            -1.0,
+            Par::rayon(0),
+        );
+        products += 1;
+        let mut columns: Vec<(usize, Column)> = Vec::new();
+        for (j, &target) in targets.iter().enumerate() {
+            let beta = residual.col(j).norm_l2();
+            if beta <= target {
+                continue;
+            }
+            let v: Vec<f64> = residual.col(j).iter().map(|r| r / beta).collect();
+            columns.push((
+                j,
+                Column {
+                    basis: vec![v],
+                    r: Vec::new(),
+                    rotations: Vec::new(),
+                    g: vec![beta],
+                    target,
+                },
+            ));
+        }
+        if columns.is_empty() {
+            return Ok((x, products));
+        }
+        let mut active: Vec<usize> = (0..columns.len()).collect();
+        for step in 0..RESTART {
+            if active.is_empty() {
+                break;
+            }
+            if products >= MAX_ITERATIONS {
+                return Err(BemError(format!(
+                    "GMRES did not reach the relative residual {tolerance:e} in \
+                     {MAX_ITERATIONS} iterations"
+                )));
+            }
+            let mut krylov = Mat::<f64>::zeros(n, active.len());
+            for (c, &a) in active.iter().enumerate() {
+                let v = &columns[a].1.basis[step];
+                krylov
+                    .col_mut(c)
+                    .iter_mut()
+                    .zip(v)
+                    .for_each(|(d, s)| *d = *s);
+            }
+            let mut product = Mat::<f64>::zeros(n, active.len());
+            matmul(
+                product.as_mut(),
+                Accum::Replace,
+                k,
+                krylov.as_ref(),
+                1.0,
+                Par::rayon(0),
+            );
+            products += 1;
+            let mut still = Vec::new();
+            for (c, &a) in active.iter().enumerate() {
+                let col = &mut columns[a].1;
+                let mut w: Vec<f64> = product.col(c).iter().copied().collect();
+                // Modified Gram–Schmidt against the basis.
+                let mut h = Vec::with_capacity(step + 2);
+                for v in &col.basis {
+                    let hij: f64 = w.iter().zip(v).map(|(p, q)| p * q).sum();
+                    w.iter_mut().zip(v).for_each(|(p, q)| *p -= hij * q);
+                    h.push(hij);
+                }
+                let norm = w.iter().map(|p| p * p).sum::<f64>().sqrt();
+                h.push(norm);
+                for (i, &(cs, sn)) in col.rotations.iter().enumerate() {
+                    let (a0, a1) = (h[i], h[i + 1]);
+                    h[i] = cs * a0 + sn * a1;
+                    h[i + 1] = -sn * a0 + cs * a1;
+                }
+                let (a0, a1) = (h[step], h[step + 1]);
+                let rho = a0.hypot(a1);
+                let (cs, sn) = if rho == 0.0 {
+                    (1.0, 0.0)
+                } else {
+                    (a0 / rho, a1 / rho)
+                };
+                h[step] = rho;
+                h.truncate(step + 1);
+                col.rotations.push((cs, sn));
+                let g = col.g[step];
+                col.g[step] = cs * g;
+                col.g.push(-sn * g);
+                col.r.push(h);
+                if col.g[step + 1].abs() > col.target && norm > 0.0 {
+                    col.basis.push(w.iter().map(|p| p / norm).collect());
+                    still.push(a);
+                }
+            }
+            active = still;
+        }
+        // Update x with the least-squares solution of each column's Krylov problem.
+        for (j, col) in &columns {
+            let size = col.r.len();
+            let mut y = vec![0.0; size];
+            for i in (0..size).rev() {
+                let s: f64 = (i + 1..size).map(|l| col.r[l][i] * y[l]).sum();
+                y[i] = (col.g[i] - s) / col.r[i][i];
+            }
+            for (l, v) in col.basis.iter().take(size).enumerate() {
+                x.col_mut(*j)
+                    .iter_mut()
+                    .zip(v)
+                    .for_each(|(xi, vi)| *xi += y[l] * vi);
+            }
+        }
+    }
+}

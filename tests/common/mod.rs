@@ -1,0 +1,52 @@
+//! Shared helpers of the BEM tests: models from the analytic bodies.
+#![allow(dead_code)]
+
+use wetmodes::bem::{self, AddedMass, Options, Solver};
+use wetmodes::model::{DryMode, Fluid, Mesh, Model};
+
+pub const RHO: f64 = 1000.0;
+
+/// A validated model of `mesh` with one dry mode per shape (1 Hz, 1 kg·m², names "mode k").
+pub fn model(mesh: Mesh, free_surface_z: Option<f64>, shapes: Vec<Vec<[f64; 3]>>) -> Model {
+    let modes = shapes
+        .into_iter()
+        .enumerate()
+        .map(|(k, shape)| DryMode {
+            name: format!("mode {k}"),
+            frequency_hz: 1.0,
+            generalized_mass: 1.0,
+            shape,
+        })
+        .collect();
+    Model::new(
+        "test body",
+        "test".to_string(),
+        String::new(),
+        Fluid {
+            density: RHO,
+            free_surface_z,
+        },
+        mesh,
+        modes,
+    )
+    .expect("valid test model")
+}
+
+pub fn solve(model: &Model, solver: Solver) -> AddedMass {
+    bem::generalized_added_mass(
+        model,
+        &Options {
+            solver,
+            progress: None,
+        },
+    )
+    .expect("BEM solution")
+}
+
+pub fn lu(model: &Model) -> AddedMass {
+    solve(model, Solver::DenseLu)
+}
+
+pub fn relative_error(value: f64, exact: f64) -> f64 {
+    (value - exact).abs() / exact.abs()
+}
