@@ -129,8 +129,7 @@ mod tests {
     #[test]
     fn duffy_integrates_inverse_distance_from_a_corner() {
         // ∫∫_[0,1]² 1/√(s²+t²) = 2 ln(1 + √2). After the Duffy map the integrand is the smooth
-        // 1/√(1 + v²): 8 points per direction leave 1e-11 (6 points: 4e-9), where plain 8 × 8
-        // Gauss on the singular integrand is off by 1e-3.
+        // 1/√(1 + v²): 8 points per direction leave 1e-11 (6 points: 4e-9).
         let exact = 2.0 * (1.0 + 2f64.sqrt()).ln();
         let rule = duffy_at(2, &duffy_corner(8));
         let integral: f64 = rule
