@@ -73,14 +73,9 @@ fn box_model(divisions: usize, floating: bool) -> wetmodes::model::Model {
 #[test]
 fn box_added_mass_converges_under_refinement() {
     for floating in [false, true] {
-        let a: Vec<[f64; 2]> = [4, 8, 16]
-            .map(|d| {
-                let m = lu(&box_model(d, floating)).matrix;
-                [m[(0, 0)], m[(1, 1)]]
-            })
-            .to_vec();
+        let [a4, a8, a16] = [4, 8, 16].map(|d| lu(&box_model(d, floating)).matrix);
         for k in 0..2 {
-            let (d1, d2) = (a[1][k] - a[0][k], a[2][k] - a[1][k]);
+            let (d1, d2) = (a8[(k, k)] - a4[(k, k)], a16[(k, k)] - a8[(k, k)]);
             assert!(
                 d1 > 0.0 && d2 > 0.0,
                 "floating {floating} mode {k}: not monotone"
