@@ -29,7 +29,9 @@ use super::element::{Element, Sample, distance, dot};
 use super::kernel::{INV_4PI, Image};
 use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
 
-/// Elements farther than this many element sizes from the source point use the 2 × 2 rule.
+/// Elements farther than this many element sizes from the source point use the one-point rule.
+const POINT_RATIO: f64 = f64::INFINITY;
+/// Elements between [`FAR_RATIO`] and [`POINT_RATIO`] sizes away use the 2 × 2 rule.
 const FAR_RATIO: f64 = 4.0;
 /// Elements between [`NEAR_RATIO`] and [`FAR_RATIO`] sizes away use the 4 × 4 rule; nearer ones
 /// are subdivided (in the parameter square) until every piece is that far.
@@ -39,32 +41,62 @@ const MAX_DEPTH: usize = 8;
 /// Gauss points per direction of each Duffy triangle for the element that holds the node.
 const DUFFY_ORDER: usize = 8;
 
-/// The quadrature rules and the precomputed samples of every element.
-pub(crate) struct Discretization {
-    pub elements: Vec<Element>,
-    far: Vec<Vec<Sample>>,
-    near: Vec<Vec<Sample>>,
+/// Quadrature samples of (part of) an element with the normal velocity of every mode at each:
+/// `q[p·M + r]` = (Σ_b N_b u_rb)·n dS at sample p (the Neumann datum times the weight, m³).
+struct Samples {
+    points: Vec<Sample>,
+    q: Vec<f64>,
+}
+
+impl Samples {
+    fn new(e: &Element, points: Vec<Sample>, modes: &[DryMode]) -> Samples {
+        let mut q = Vec::with_capacity(points.len() * modes.len());
+        for smp in &points {
+            for mode in modes {
+                let mut u = [0.0; 3];
+                for b in 0..4 {
+                    let ub = mode.shape[e.nodes[b]];
+                    for k in 0..3 {
+                        u[k] += smp.shape[b] * ub[k];
+                    }
+                }
+                q.push(dot(u, smp.normal));
+            }
+        }
+        Samples { points, q }
+    }
+}
+
+/// The quadrature rules and the precomputed samples of every element, for a set of modes.
+pub(crate) struct Discretization<'a> {
+    modes: &'a [DryMode],
+    elements: Vec<Element>,
+    point: Vec<Samples>,
+    far: Vec<Samples>,
+    near: Vec<Samples>,
     near_rule: Vec<Point>,
     duffy: [Vec<Point>; 4],
     /// The elements that hold each node, with the corner the node is at.
     node_elements: Vec<Vec<(usize, usize)>>,
 }
 
-impl Discretization {
-    pub fn new(mesh: &Mesh) -> Discretization {
+impl<'a> Discretization<'a> {
+    pub fn new(mesh: &Mesh, modes: &'a [DryMode]) -> Discretization<'a> {
         let elements: Vec<Element> = (0..mesh.panels.len())
             .map(|p| Element::new(mesh, p))
             .collect();
+        let point_rule = gauss_square(1);
         let far_rule = gauss_square(2);
         let near_rule = gauss_square(4);
-        let far = elements
-            .iter()
-            .map(|e| e.samples(&far_rule, 0.0, 0.0, 1.0))
-            .collect();
-        let near = elements
-            .iter()
-            .map(|e| e.samples(&near_rule, 0.0, 0.0, 1.0))
-            .collect();
+        let precompute = |rule: &[Point]| -> Vec<Samples> {
+            elements
+                .iter()
+                .map(|e| Samples::new(e, e.samples(rule, 0.0, 0.0, 1.0), modes))
+                .collect()
+        };
+        let point = precompute(&point_rule);
+        let far = precompute(&far_rule);
+        let near = precompute(&near_rule);
         let corner_rule = duffy_corner(DUFFY_ORDER);
         let duffy = [0, 1, 2, 3].map(|c| duffy_at(c, &corner_rule));
         let mut node_elements = vec![Vec::new(); mesh.nodes.len()];
@@ -78,7 +110,9 @@ impl Discretization {
             }
         }
         Discretization {
+            modes,
             elements,
+            point,
             far,
             near,
             near_rule,
@@ -98,53 +132,52 @@ pub(crate) struct System {
     pub free_terms: Vec<f64>,
 }
 
-/// Integrals of one element against one source point, accumulated per element node.
-#[derive(Default)]
-struct Accumulator {
-    /// Σ σ ∫ N_a ∂G0/∂n dS per corner.
-    double_layer: [f64; 4],
+/// The integrals of one collocation row, accumulated element by element.
+struct Row<'r> {
+    /// Σ σ ∫ N_j ∂G0/∂n dS per mesh node j.
+    double_layer: &'r mut [f64],
     /// Σ ∫ ∂G0/∂n dS with every σ = +1 (the closed-surface identity; Σ_a N_a = 1).
     closed: f64,
-    /// Σ σ ∫ N_a G0 n dS per corner (a vector: dotted with the nodal velocity later).
-    single_layer: [[f64; 3]; 4],
+    /// b_r = −Σ σ ∫ G0 q_r dS per mode.
+    rhs: &'r mut [f64],
 }
 
-impl Accumulator {
-    fn add(&mut self, samples: &[Sample], y: [f64; 3], sign: f64) {
-        for smp in samples {
+impl Row<'_> {
+    fn add(&mut self, nodes: [usize; 4], samples: &Samples, y: [f64; 3], sign: f64) {
+        let m = self.rhs.len();
+        let mut double_layer = [0.0; 4];
+        for (p, smp) in samples.points.iter().enumerate() {
             let d = [smp.x[0] - y[0], smp.x[1] - y[1], smp.x[2] - y[2]];
             let inv_r = 1.0 / dot(d, d).sqrt();
             let g = INV_4PI * inv_r;
             let dg = -g * inv_r * inv_r * dot(d, smp.normal);
             self.closed += dg;
             for a in 0..4 {
-                let n = sign * smp.shape[a];
-                self.double_layer[a] += n * dg;
-                let w = n * g;
-                for k in 0..3 {
-                    self.single_layer[a][k] += w * smp.normal[k];
-                }
+                double_layer[a] += smp.shape[a] * dg;
             }
+            let sg = sign * g;
+            for (b, q) in self.rhs.iter_mut().zip(&samples.q[p * m..(p + 1) * m]) {
+                *b -= sg * q;
+            }
+        }
+        for a in 0..4 {
+            self.double_layer[nodes[a]] += sign * double_layer[a];
         }
     }
 }
 
 /// Adds the element's integrals against the source `y`, choosing the rule by distance.
-fn integrate_regular(
-    disc: &Discretization,
-    index: usize,
-    y: [f64; 3],
-    sign: f64,
-    acc: &mut Accumulator,
-) {
+fn integrate_regular(disc: &Discretization, index: usize, y: [f64; 3], sign: f64, row: &mut Row) {
     let e = &disc.elements[index];
     let ratio = distance(y, e.centroid) / e.size;
-    if ratio >= FAR_RATIO {
-        acc.add(&disc.far[index], y, sign);
+    if ratio >= POINT_RATIO {
+        row.add(e.nodes, &disc.point[index], y, sign);
+    } else if ratio >= FAR_RATIO {
+        row.add(e.nodes, &disc.far[index], y, sign);
     } else if ratio >= NEAR_RATIO {
-        acc.add(&disc.near[index], y, sign);
+        row.add(e.nodes, &disc.near[index], y, sign);
     } else {
-        subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, acc);
+        subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, row);
     }
 }
 
@@ -155,16 +188,17 @@ fn subdivide(
     sign: f64,
     [s0, t0, h]: [f64; 3],
     depth: usize,
-    acc: &mut Accumulator,
+    row: &mut Row,
 ) {
     let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
     if depth == MAX_DEPTH || distance(y, center) >= NEAR_RATIO * h * e.size {
-        acc.add(&e.samples(&disc.near_rule, s0, t0, h), y, sign);
+        let samples = Samples::new(e, e.samples(&disc.near_rule, s0, t0, h), disc.modes);
+        row.add(e.nodes, &samples, y, sign);
         return;
     }
     let half = 0.5 * h;
     for (ds, dt) in [(0.0, 0.0), (half, 0.0), (0.0, half), (half, half)] {
-        subdivide(disc, e, y, sign, [s0 + ds, t0 + dt, half], depth + 1, acc);
+        subdivide(disc, e, y, sign, [s0 + ds, t0 + dt, half], depth + 1, row);
     }
 }
 
@@ -174,12 +208,11 @@ pub(crate) fn assemble(
     mesh: &Mesh,
     disc: &Discretization,
     images: &[Image],
-    modes: &[DryMode],
     unknowns: &[usize],
     unknown_of: &[Option<usize>],
 ) -> Result<System, BemError> {
     let n = unknowns.len();
-    let m = modes.len();
+    let m = disc.modes.len();
     let mut matrix = vec![0.0; n * n];
     let mut rhs = vec![0.0; n * m];
     let mut free_terms = vec![0.0; n];
@@ -190,61 +223,55 @@ pub(crate) fn assemble(
         .enumerate()
         .try_for_each_init(
             || vec![0.0; mesh.nodes.len()],
-            |row_h, (i, ((row, b), c))| {
+            |row_h, (i, ((matrix_row, b), c))| {
                 let node = unknowns[i];
                 let xi = mesh.nodes[node];
                 row_h.iter_mut().for_each(|v| *v = 0.0);
                 b.iter_mut().for_each(|v| *v = 0.0);
-                let mut closed = 0.0;
+                let mut row = Row {
+                    double_layer: row_h,
+                    closed: 0.0,
+                    rhs: b,
+                };
                 let holds_node = &disc.node_elements[node];
-                for (index, e) in disc.elements.iter().enumerate() {
+                for index in 0..disc.elements.len() {
                     for image in images {
                         let y = image.source(xi);
-                        let mut acc = Accumulator::default();
                         let corner = (*image == Image::DIRECT)
                             .then(|| holds_node.iter().find(|(el, _)| *el == index))
                             .flatten();
-                        let nodes = match corner {
+                        match corner {
                             Some(&(_, corner)) => {
                                 // The node is a corner of this element: Duffy from that corner.
+                                let e = &disc.elements[index];
                                 let (local, corner) = if e.is_triangle() && corner >= 2 {
                                     (e.triangle_from(2), 0)
                                 } else {
                                     (e.clone(), corner)
                                 };
-                                let samples = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
-                                acc.add(&samples, y, 1.0);
-                                local.nodes
+                                let points = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
+                                let samples = Samples::new(&local, points, disc.modes);
+                                row.add(local.nodes, &samples, y, 1.0);
                             }
-                            None => {
-                                integrate_regular(disc, index, y, image.sign, &mut acc);
-                                e.nodes
-                            }
-                        };
-                        closed += acc.closed;
-                        for a in 0..4 {
-                            row_h[nodes[a]] += acc.double_layer[a];
-                            for (r, mode) in modes.iter().enumerate() {
-                                b[r] -= dot(acc.single_layer[a], mode.shape[nodes[a]]);
-                            }
+                            None => integrate_regular(disc, index, y, image.sign, &mut row),
                         }
                     }
                 }
-                let free_term = 1.0 + closed;
-                let diagonal = free_term - row_h[node];
+                let free_term = 1.0 + row.closed;
+                let diagonal = free_term - row.double_layer[node];
                 if !(diagonal.is_finite() && diagonal > 0.0) {
                     return Err(BemError(format!(
                         "node {node} at {xi:?}: the collocation equation has diagonal \
                          {diagonal:e} (degenerate panels around the node?)"
                     )));
                 }
-                for (j, &h) in row_h.iter().enumerate() {
+                for (j, &h) in row.double_layer.iter().enumerate() {
                     if let Some(u) = unknown_of[j] {
-                        row[u] = -h / diagonal;
+                        matrix_row[u] = -h / diagonal;
                     }
                 }
-                row[i] = 1.0;
-                b.iter_mut().for_each(|v| *v /= diagonal);
+                matrix_row[i] = 1.0;
+                row.rhs.iter_mut().for_each(|v| *v /= diagonal);
                 *c = free_term;
                 Ok(())
             },
@@ -259,11 +286,8 @@ pub(crate) fn assemble(
 /// W (nodes × modes, row-major): W_jk = Σ_e ∫_e N_j (u_k · n_e) dS, with u_k interpolated by the
 /// shape functions, so that A_kr = −ρ Σ_j φ_rj W_jk. 2 × 2 Gauss is exact here (the integrand
 /// is of degree 3 in each parameter); 3 × 3 is used for margin on distorted panels.
-pub(crate) fn normal_velocity_moments(
-    disc: &Discretization,
-    modes: &[DryMode],
-    nodes: usize,
-) -> Vec<f64> {
+pub(crate) fn normal_velocity_moments(disc: &Discretization, nodes: usize) -> Vec<f64> {
+    let modes = disc.modes;
     let m = modes.len();
     let rule = gauss_square(3);
     let mut w = vec![0.0; nodes * m];

@@ -142,9 +142,9 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     ));
     let start = Instant::now();
     let images = kernel::images(model.fluid.free_surface_z);
-    let disc = assembly::Discretization::new(mesh);
-    let system = assembly::assemble(mesh, &disc, &images, modes, &unknowns, &unknown_of)?;
-    let moments = assembly::normal_velocity_moments(&disc, modes, mesh.nodes.len());
+    let disc = assembly::Discretization::new(mesh, modes);
+    let system = assembly::assemble(mesh, &disc, &images, &unknowns, &unknown_of)?;
+    let moments = assembly::normal_velocity_moments(&disc, mesh.nodes.len());
     let assembly_s = start.elapsed().as_secs_f64();
 
     say("BEM: solving");
