@@ -152,16 +152,16 @@ impl Row<'_> {
             let g = INV_4PI * inv_r;
             let dg = -g * inv_r * inv_r * dot(d, smp.normal);
             self.closed += dg;
-            for a in 0..4 {
-                double_layer[a] += smp.shape[a] * dg;
+            for (h, n) in double_layer.iter_mut().zip(smp.shape) {
+                *h += n * dg;
             }
             let sg = sign * g;
             for (b, q) in self.rhs.iter_mut().zip(&samples.q[p * m..(p + 1) * m]) {
                 *b -= sg * q;
             }
         }
-        for a in 0..4 {
-            self.double_layer[nodes[a]] += sign * double_layer[a];
+        for (node, h) in nodes.into_iter().zip(double_layer) {
+            self.double_layer[node] += sign * h;
         }
     }
 }
