@@ -72,6 +72,7 @@ fn run(model: &Model, solver: Solver) -> (AddedMass, f64, f64) {
         &Options {
             solver,
             progress: None,
+            use_symmetry: true,
         },
     )
     .expect("BEM solution");

@@ -213,6 +213,7 @@ pub(crate) fn assemble(
 ) -> Result<System, BemError> {
     let n = unknowns.len();
     let m = disc.modes.len();
+    let tolerance = mesh.length_tolerance();
     let mut matrix = vec![0.0; n * n];
     let mut rhs = vec![0.0; n * m];
     let mut free_terms = vec![0.0; n];
@@ -234,10 +235,18 @@ pub(crate) fn assemble(
                     rhs: b,
                 };
                 let holds_node = &disc.node_elements[node];
-                for index in 0..disc.elements.len() {
-                    for image in images {
+                // The images of ξ: an image that falls on ξ itself (the direct term, or the mirror
+                // y → −y of a node on the plane y = 0) is singular on the elements holding ξ.
+                let sources: Vec<([f64; 3], f64, bool)> = images
+                    .iter()
+                    .map(|image| {
                         let y = image.source(xi);
-                        let corner = (*image == Image::DIRECT)
+                        (y, image.sign, distance(y, xi) <= tolerance)
+                    })
+                    .collect();
+                for index in 0..disc.elements.len() {
+                    for &(y, sign, on_node) in &sources {
+                        let corner = on_node
                             .then(|| holds_node.iter().find(|(el, _)| *el == index))
                             .flatten();
                         match corner {
@@ -251,9 +260,9 @@ pub(crate) fn assemble(
                                 };
                                 let points = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
                                 let samples = Samples::new(&local, points, disc.modes);
-                                row.add(local.nodes, &samples, y, 1.0);
+                                row.add(local.nodes, &samples, y, sign);
                             }
-                            None => integrate_regular(disc, index, y, image.sign, &mut row),
+                            None => integrate_regular(disc, index, y, sign, &mut row),
                         }
                     }
                 }
@@ -286,12 +295,11 @@ pub(crate) fn assemble(
 /// W (nodes × modes, row-major): W_jk = Σ_e ∫_e N_j (u_k · n_e) dS, with u_k interpolated by the
 /// shape functions, so that A_kr = −ρ Σ_j φ_rj W_jk. 2 × 2 Gauss is exact here (the integrand
 /// is of degree 3 in each parameter); 3 × 3 is used for margin on distorted panels.
-pub(crate) fn normal_velocity_moments(disc: &Discretization, nodes: usize) -> Vec<f64> {
-    let modes = disc.modes;
+pub(crate) fn normal_velocity_moments(mesh: &Mesh, modes: &[DryMode]) -> Vec<f64> {
     let m = modes.len();
     let rule = gauss_square(3);
-    let mut w = vec![0.0; nodes * m];
-    for e in &disc.elements {
+    let mut w = vec![0.0; mesh.nodes.len() * m];
+    for e in (0..mesh.panels.len()).map(|p| Element::new(mesh, p)) {
         for smp in e.samples(&rule, 0.0, 0.0, 1.0) {
             for (k, mode) in modes.iter().enumerate() {
                 let mut u = [0.0; 3];

@@ -33,11 +33,17 @@ pub fn model(mesh: Mesh, free_surface_z: Option<f64>, shapes: Vec<Vec<[f64; 3]>>
 }
 
 pub fn solve(model: &Model, solver: Solver) -> AddedMass {
+    solve_with(model, solver, true)
+}
+
+/// Solves with or without the port/starboard symmetry of a symmetric mesh.
+pub fn solve_with(model: &Model, solver: Solver, use_symmetry: bool) -> AddedMass {
     bem::generalized_added_mass(
         model,
         &Options {
             solver,
             progress: None,
+            use_symmetry,
         },
     )
     .expect("BEM solution")

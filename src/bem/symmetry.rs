@@ -1,0 +1,86 @@
+//! Port/starboard symmetry: a mesh that is its own mirror image in the plane y = 0 splits every
+//! problem into a part symmetric in y and a part antisymmetric in y, each solved on half the
+//! surface with the mirror as one more image term (sign +1 or −1): two systems of half the size.
+
+use std::collections::{HashMap, HashSet};
+
+use crate::model::{DryMode, Mesh};
+
+/// The mirror y → −y of a symmetric mesh.
+pub(crate) struct Mirror {
+    /// `node[i]` is the node at (x, −y, z) of node i (i itself on the plane y = 0).
+    pub node: Vec<usize>,
+    /// The panels on the side y > 0 (by centroid): exactly half of them.
+    pub half_panels: Vec<usize>,
+}
+
+/// Finds the mirror map of the mesh, if every node and every panel has a mirror image within
+/// [`Mesh::length_tolerance`]; `None` otherwise (the full system is then solved).
+pub(crate) fn detect(mesh: &Mesh) -> Option<Mirror> {
+    let tolerance = mesh.length_tolerance();
+    if tolerance <= 0.0 || mesh.panels.len() % 2 != 0 {
+        return None;
+    }
+    // Nodes are looked up on a grid of cells 1000 tolerances wide; a node within a tolerance of
+    // a cell boundary may miss its mirror, which only costs the speed-up.
+    let cell = 1e3 * tolerance;
+    let key = |p: [f64; 3]| p.map(|c| (c / cell).round() as i64);
+    let mut by_key = HashMap::with_capacity(mesh.nodes.len());
+    for (i, &p) in mesh.nodes.iter().enumerate() {
+        if by_key.insert(key(p), i).is_some() {
+            return None;
+        }
+    }
+    let mut node = Vec::with_capacity(mesh.nodes.len());
+    for &p in &mesh.nodes {
+        let image = [p[0], -p[1], p[2]];
+        let &j = by_key.get(&key(image))?;
+        let q = mesh.nodes[j];
+        let gap = (q[0] - image[0]).abs() + (q[1] - image[1]).abs() + (q[2] - image[2]).abs();
+        if gap > tolerance {
+            return None;
+        }
+        node.push(j);
+    }
+    let sorted = |panel: [usize; 4]| {
+        let mut p = panel;
+        p.sort_unstable();
+        p
+    };
+    let panels: HashSet<[usize; 4]> = mesh.panels.iter().map(|&p| sorted(p)).collect();
+    let mut half_panels = Vec::with_capacity(mesh.panels.len() / 2);
+    for (index, &panel) in mesh.panels.iter().enumerate() {
+        let image = sorted(panel.map(|n| node[n]));
+        if image == sorted(panel) || !panels.contains(&image) {
+            return None;
+        }
+        let centroid_y: f64 = panel.iter().map(|&n| mesh.nodes[n][1]).sum();
+        if centroid_y > 0.0 {
+            half_panels.push(index);
+        }
+    }
+    (2 * half_panels.len() == mesh.panels.len()).then_some(Mirror { node, half_panels })
+}
+
+impl Mirror {
+    /// The part of each mode with parity `parity` (+1 symmetric, −1 antisymmetric in y):
+    /// u^±_i = ½ (u_i ± M u_m(i)), M = diag(1, −1, 1) the mirror.
+    pub fn modes_with_parity(&self, modes: &[DryMode], parity: f64) -> Vec<DryMode> {
+        modes
+            .iter()
+            .map(|mode| DryMode {
+                shape: (0..mode.shape.len())
+                    .map(|i| {
+                        let (u, v) = (mode.shape[i], mode.shape[self.node[i]]);
+                        [
+                            0.5 * (u[0] + parity * v[0]),
+                            0.5 * (u[1] - parity * v[1]),
+                            0.5 * (u[2] + parity * v[2]),
+                        ]
+                    })
+                    .collect(),
+                ..mode.clone()
+            })
+            .collect()
+    }
+}
