@@ -38,6 +38,8 @@ const FAR_RATIO: f64 = 4.0;
 const NEAR_RATIO: f64 = 2.0;
 /// Subdivision levels at most (a piece is then 1/256 of the element).
 const MAX_DEPTH: usize = 8;
+/// Rows assembled together in one sweep over the elements.
+const ROW_BLOCK: usize = 32;
 /// Gauss points per direction of each Duffy triangle for the element that holds the node.
 const DUFFY_ORDER: usize = 8;
 
@@ -213,75 +215,86 @@ pub(crate) fn assemble(
 ) -> Result<System, BemError> {
     let n = unknowns.len();
     let m = disc.modes.len();
+    let nodes = mesh.nodes.len();
     let tolerance = mesh.length_tolerance();
     let mut matrix = vec![0.0; n * n];
     let mut rhs = vec![0.0; n * m];
     let mut free_terms = vec![0.0; n];
+    // Rows are assembled in blocks that sweep the elements together, so that each element's
+    // samples are read from memory once per block rather than once per row.
     matrix
-        .par_chunks_mut(n)
-        .zip(rhs.par_chunks_mut(m))
-        .zip(free_terms.par_iter_mut())
+        .par_chunks_mut(n * ROW_BLOCK)
+        .zip(rhs.par_chunks_mut(m * ROW_BLOCK))
+        .zip(free_terms.par_chunks_mut(ROW_BLOCK))
         .enumerate()
         .try_for_each_init(
-            || vec![0.0; mesh.nodes.len()],
-            |row_h, (i, ((matrix_row, b), c))| {
-                let node = unknowns[i];
-                let xi = mesh.nodes[node];
-                row_h.iter_mut().for_each(|v| *v = 0.0);
+            || vec![0.0; nodes * ROW_BLOCK],
+            |scratch, (block, ((matrix_rows, b), c))| {
+                let first = block * ROW_BLOCK;
+                let rows_here = c.len();
+                scratch.iter_mut().for_each(|v| *v = 0.0);
                 b.iter_mut().for_each(|v| *v = 0.0);
-                let mut row = Row {
-                    double_layer: row_h,
-                    closed: 0.0,
-                    rhs: b,
-                };
-                let holds_node = &disc.node_elements[node];
-                // The images of ξ: an image that falls on ξ itself (the direct term, or the mirror
-                // y → −y of a node on the plane y = 0) is singular on the elements holding ξ.
-                let sources: Vec<([f64; 3], f64, bool)> = images
-                    .iter()
-                    .map(|image| {
-                        let y = image.source(xi);
-                        (y, image.sign, distance(y, xi) <= tolerance)
+                let mut rows: Vec<Row> = scratch
+                    .chunks_mut(nodes)
+                    .zip(b.chunks_mut(m))
+                    .take(rows_here)
+                    .map(|(double_layer, rhs)| Row {
+                        double_layer,
+                        closed: 0.0,
+                        rhs,
+                    })
+                    .collect();
+                // The images of each ξ: an image that falls on ξ itself (the direct term, or the
+                // mirror y → −y of a node on the plane y = 0) is singular on the elements
+                // holding ξ.
+                let sources: Vec<Vec<([f64; 3], f64, bool)>> = (first..first + rows_here)
+                    .map(|i| {
+                        let xi = mesh.nodes[unknowns[i]];
+                        images
+                            .iter()
+                            .map(|image| {
+                                let y = image.source(xi);
+                                (y, image.sign, distance(y, xi) <= tolerance)
+                            })
+                            .collect()
                     })
                     .collect();
                 for index in 0..disc.elements.len() {
-                    for &(y, sign, on_node) in &sources {
-                        let corner = on_node
-                            .then(|| holds_node.iter().find(|(el, _)| *el == index))
-                            .flatten();
-                        match corner {
-                            Some(&(_, corner)) => {
-                                // The node is a corner of this element: Duffy from that corner.
-                                let e = &disc.elements[index];
-                                let (local, corner) = if e.is_triangle() && corner >= 2 {
-                                    (e.triangle_from(2), 0)
-                                } else {
-                                    (e.clone(), corner)
-                                };
-                                let points = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
-                                let samples = Samples::new(&local, points, disc.modes);
-                                row.add(local.nodes, &samples, y, sign);
+                    for (r, row) in rows.iter_mut().enumerate() {
+                        let holds_node = &disc.node_elements[unknowns[first + r]];
+                        for &(y, sign, on_node) in &sources[r] {
+                            let corner = on_node
+                                .then(|| holds_node.iter().find(|(el, _)| *el == index))
+                                .flatten();
+                            match corner {
+                                Some(&(_, corner)) => singular(disc, index, corner, y, sign, row),
+                                None => integrate_regular(disc, index, y, sign, row),
                             }
-                            None => integrate_regular(disc, index, y, sign, &mut row),
                         }
                     }
                 }
-                let free_term = 1.0 + row.closed;
-                let diagonal = free_term - row.double_layer[node];
-                if !(diagonal.is_finite() && diagonal > 0.0) {
-                    return Err(BemError(format!(
-                        "node {node} at {xi:?}: the collocation equation has diagonal \
-                         {diagonal:e} (degenerate panels around the node?)"
-                    )));
-                }
-                for (j, &h) in row.double_layer.iter().enumerate() {
-                    if let Some(u) = unknown_of[j] {
-                        matrix_row[u] = -h / diagonal;
+                for (r, row) in rows.iter_mut().enumerate() {
+                    let i = first + r;
+                    let node = unknowns[i];
+                    let free_term = 1.0 + row.closed;
+                    let diagonal = free_term - row.double_layer[node];
+                    if !(diagonal.is_finite() && diagonal > 0.0) {
+                        return Err(BemError(format!(
+                            "node {node} at {:?}: the collocation equation has diagonal \
+                             {diagonal:e} (degenerate panels around the node?)",
+                            mesh.nodes[node]
+                        )));
                     }
+                    let matrix_row = &mut matrix_rows[r * n..(r + 1) * n];
+                    for (j, &h) in row.double_layer.iter().enumerate() {
+                        if let Some(u) = unknown_of[j] {
+                            matrix_row[u] = -h / diagonal;
+                        }
+                    }
+                    matrix_row[i] = 1.0;
+                    row.rhs.iter_mut().for_each(|v| *v /= diagonal);
+                    c[r] = free_term;
                 }
-                matrix_row[i] = 1.0;
-                row.rhs.iter_mut().for_each(|v| *v /= diagonal);
-                *c = free_term;
                 Ok(())
             },
         )?;
@@ -290,6 +303,27 @@ pub(crate) fn assemble(
         rhs,
         free_terms,
     })
+}
+
+/// Adds the integrals over element `index` whose corner `corner` is the source point `y`:
+/// Duffy from that corner (a triangle's collapsed corner is first renumbered to corner 0).
+fn singular(
+    disc: &Discretization,
+    index: usize,
+    corner: usize,
+    y: [f64; 3],
+    sign: f64,
+    row: &mut Row,
+) {
+    let e = &disc.elements[index];
+    let (local, corner) = if e.is_triangle() && corner >= 2 {
+        (e.triangle_from(2), 0)
+    } else {
+        (e.clone(), corner)
+    };
+    let points = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
+    let samples = Samples::new(&local, points, disc.modes);
+    row.add(local.nodes, &samples, y, sign);
 }
 
 /// W (nodes × modes, row-major): W_jk = Σ_e ∫_e N_j (u_k · n_e) dS, with u_k interpolated by the
