@@ -1,10 +1,11 @@
 //! BEM benchmark: a floating hemisphere (R = 1 m, sea water) at about 1 200, 4 800 and 10 000
 //! panels with 4 modes (heave, radial P1, P3, P5): assembly and solve wall times, GMRES
-//! iterations, peak resident memory of each case (VmHWM, reset between cases), the heave error
-//! against the exact ρπR³/3, and dense LU beside GMRES.
+//! iterations, peak resident memory of each case (VmHWM, reset between cases), the errors of
+//! the four diagonal entries against the exact values, and dense LU beside GMRES.
 //!
 //! `cargo bench --bench bem` runs dense LU at the two smaller sizes; set WETMODES_BENCH_LU_ALL=1
-//! to run it at 10 000 panels too (about 11 s, 1.6 GB more).
+//! to run it at 10 000 panels too (about 11 s, 1.6 GB more). WETMODES_BENCH_DIVISIONS=40,58 picks
+//! the hemisphere divisions d (3·d² panels) to run.
 
 use std::f64::consts::PI;
 
@@ -91,7 +92,7 @@ fn main() {
             .join(" ")
     );
     println!(
-        "{:>6} {:>6} {:>8} {:>10} {:>9} {:>8} {:>6} {:>8} {:>11} {:>9}",
+        "{:>6} {:>6} {:>8} {:>10} {:>9} {:>8} {:>6} {:>8} {:>11} {:>11} {:>11} {:>11} {:>9}",
         "panels",
         "nodes",
         "solver",
@@ -101,10 +102,18 @@ fn main() {
         "iter",
         "peak_MB",
         "heave_err",
+        "P1_err",
+        "P3_err",
+        "P5_err",
         "asym"
     );
-    let exact = 1025.0 * PI / 3.0;
-    for divisions in [20, 40, 58] {
+    let half = |n| 0.5 * bodies::sphere_radial_added_mass(1025.0, 1.0, n);
+    let exact = [1025.0 * PI / 3.0, half(1), half(3), half(5)];
+    let sizes: Vec<usize> = std::env::var("WETMODES_BENCH_DIVISIONS")
+        .ok()
+        .map(|v| v.split(',').filter_map(|d| d.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![20, 40, 58]);
+    for divisions in sizes {
         let model = hemisphere(divisions);
         let mut solvers = vec![Solver::Iterative {
             relative_tolerance: 1e-8,
@@ -116,7 +125,7 @@ fn main() {
         for solver in solvers {
             let (a, total, peak) = run(&model, solver);
             println!(
-                "{:>6} {:>6} {:>8} {:>10.3} {:>9.3} {:>8.3} {:>6} {:>8.0} {:>+11.3e} {:>9.1e}",
+                "{:>6} {:>6} {:>8} {:>10.3} {:>9.3} {:>8.3} {:>6} {:>8.0} {} {:>9.1e}",
                 model.mesh.panels.len(),
                 model.mesh.nodes.len(),
                 if matches!(solver, Solver::DenseLu) {
@@ -129,7 +138,10 @@ fn main() {
                 total,
                 a.iterations.map_or("-".to_string(), |i| i.to_string()),
                 peak,
-                a.matrix[(0, 0)] / exact - 1.0,
+                (0..4)
+                    .map(|k| format!("{:>+11.4e}", a.matrix[(k, k)] / exact[k] - 1.0))
+                    .collect::<Vec<_>>()
+                    .join(" "),
                 a.asymmetry
             );
             results.push(a);

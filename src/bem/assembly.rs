@@ -29,9 +29,9 @@ use super::element::{Element, Sample, distance, dot};
 use super::kernel::{INV_4PI, Image};
 use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
 
-/// Elements farther than this many element sizes from the source point use the one-point rule.
-const POINT_RATIO: f64 = f64::INFINITY;
-/// Elements between [`FAR_RATIO`] and [`POINT_RATIO`] sizes away use the 2 × 2 rule.
+/// Elements farther than this many element sizes from the source point use the 2 × 2 rule.
+/// (A one-point rule beyond 20 sizes was measured: it moved A by up to 6e-5 relative at 4 800
+/// panels, 5 % of the discretization error, for 14 % less assembly time: not taken.)
 const FAR_RATIO: f64 = 4.0;
 /// Elements between [`NEAR_RATIO`] and [`FAR_RATIO`] sizes away use the 4 × 4 rule; nearer ones
 /// are subdivided (in the parameter square) until every piece is that far.
@@ -69,12 +69,37 @@ impl Samples {
     }
 }
 
+/// The 2 × 2 samples of an element laid out point-minor (structure of arrays), for the far
+/// field, which is most of the work: the four points are computed side by side.
+struct Far {
+    x: [[f64; 4]; 3],
+    normal: [[f64; 4]; 3],
+    /// `q[r][p]`: mode r's normal velocity times the weight at point p.
+    q: Vec<[f64; 4]>,
+}
+
+impl Far {
+    fn new(samples: &Samples) -> Far {
+        let points = &samples.points;
+        let m = samples.q.len() / points.len();
+        Far {
+            x: std::array::from_fn(|k| std::array::from_fn(|p| points[p].x[k])),
+            normal: std::array::from_fn(|k| std::array::from_fn(|p| points[p].normal[k])),
+            q: (0..m)
+                .map(|r| std::array::from_fn(|p| samples.q[p * m + r]))
+                .collect(),
+        }
+    }
+}
+
 /// The quadrature rules and the precomputed samples of every element, for a set of modes.
 pub(crate) struct Discretization<'a> {
     modes: &'a [DryMode],
     elements: Vec<Element>,
-    point: Vec<Samples>,
-    far: Vec<Samples>,
+    far: Vec<Far>,
+    /// The 2 × 2 rule's shape functions, `far_shape[p][a]` = N_a at point p (same for every
+    /// element).
+    far_shape: [[f64; 4]; 4],
     near: Vec<Samples>,
     near_rule: Vec<Point>,
     duffy: [Vec<Point>; 4],
@@ -87,7 +112,6 @@ impl<'a> Discretization<'a> {
         let elements: Vec<Element> = (0..mesh.panels.len())
             .map(|p| Element::new(mesh, p))
             .collect();
-        let point_rule = gauss_square(1);
         let far_rule = gauss_square(2);
         let near_rule = gauss_square(4);
         let precompute = |rule: &[Point]| -> Vec<Samples> {
@@ -96,8 +120,11 @@ impl<'a> Discretization<'a> {
                 .map(|e| Samples::new(e, e.samples(rule, 0.0, 0.0, 1.0), modes))
                 .collect()
         };
-        let point = precompute(&point_rule);
-        let far = precompute(&far_rule);
+        let far = precompute(&far_rule).iter().map(Far::new).collect();
+        let far_shape = std::array::from_fn(|p| {
+            let Point { s, t, .. } = far_rule[p];
+            [(1.0 - s) * (1.0 - t), s * (1.0 - t), s * t, (1.0 - s) * t]
+        });
         let near = precompute(&near_rule);
         let corner_rule = duffy_corner(DUFFY_ORDER);
         let duffy = [0, 1, 2, 3].map(|c| duffy_at(c, &corner_rule));
@@ -114,8 +141,8 @@ impl<'a> Discretization<'a> {
         Discretization {
             modes,
             elements,
-            point,
             far,
+            far_shape,
             near,
             near_rule,
             duffy,
@@ -168,15 +195,48 @@ impl Row<'_> {
     }
 }
 
+impl Row<'_> {
+    /// [`Row::add`] for the 2 × 2 far-field samples.
+    fn add_far(
+        &mut self,
+        nodes: [usize; 4],
+        far: &Far,
+        shape: &[[f64; 4]; 4],
+        y: [f64; 3],
+        sign: f64,
+    ) {
+        let mut g = [0.0; 4];
+        let mut dg = [0.0; 4];
+        for p in 0..4 {
+            let d = [far.x[0][p] - y[0], far.x[1][p] - y[1], far.x[2][p] - y[2]];
+            let inv_r = 1.0 / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            g[p] = INV_4PI * inv_r;
+            let dn = d[0] * far.normal[0][p] + d[1] * far.normal[1][p] + d[2] * far.normal[2][p];
+            dg[p] = -g[p] * inv_r * inv_r * dn;
+        }
+        self.closed += dg[0] + dg[1] + dg[2] + dg[3];
+        for (a, &node) in nodes.iter().enumerate() {
+            let h = shape[0][a] * dg[0]
+                + shape[1][a] * dg[1]
+                + shape[2][a] * dg[2]
+                + shape[3][a] * dg[3];
+            self.double_layer[node] += sign * h;
+        }
+        for (b, q) in self.rhs.iter_mut().zip(&far.q) {
+            *b -= sign * (g[0] * q[0] + g[1] * q[1] + g[2] * q[2] + g[3] * q[3]);
+        }
+    }
+}
+
 /// Adds the element's integrals against the source `y`, choosing the rule by distance.
 fn integrate_regular(disc: &Discretization, index: usize, y: [f64; 3], sign: f64, row: &mut Row) {
     let e = &disc.elements[index];
-    let ratio = distance(y, e.centroid) / e.size;
-    if ratio >= POINT_RATIO {
-        row.add(e.nodes, &disc.point[index], y, sign);
-    } else if ratio >= FAR_RATIO {
-        row.add(e.nodes, &disc.far[index], y, sign);
-    } else if ratio >= NEAR_RATIO {
+    let c = e.centroid;
+    let distance2 = (y[0] - c[0]).powi(2) + (y[1] - c[1]).powi(2) + (y[2] - c[2]).powi(2);
+    let size2 = e.size * e.size;
+    if distance2 >= FAR_RATIO * FAR_RATIO * size2 {
+        row.add_far(e.nodes, &disc.far[index], &disc.far_shape, y, sign);
+    } else if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 {
         row.add(e.nodes, &disc.near[index], y, sign);
     } else {
         subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, row);
