@@ -4,7 +4,9 @@
 //! the four diagonal entries against the exact values, and dense LU beside GMRES.
 //!
 //! `cargo bench --bench bem` runs dense LU at the two smaller sizes; set WETMODES_BENCH_LU_ALL=1
-//! to run it at 10 000 panels too (about 11 s, 1.6 GB more). WETMODES_BENCH_DIVISIONS=40,58 picks
+//! to run it at 10 000 panels too (a few s, 0.4 GB more). The hemisphere is symmetric in y, so
+//! the solver works on two half-size problems; WETMODES_BENCH_FULL=1 turns that off (the full
+//! 10 209-unknown system: 4× the matrix, 2× the assembly). WETMODES_BENCH_DIVISIONS=40,58 picks
 //! the hemisphere divisions d (3·d² panels) to run.
 
 use std::f64::consts::PI;
@@ -65,7 +67,7 @@ fn reset_peak() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
-fn run(model: &Model, solver: Solver) -> (AddedMass, f64, f64) {
+fn run(model: &Model, solver: Solver, use_symmetry: bool) -> (AddedMass, f64, f64) {
     reset_peak();
     let start = std::time::Instant::now();
     let a = bem::generalized_added_mass(
@@ -73,7 +75,7 @@ fn run(model: &Model, solver: Solver) -> (AddedMass, f64, f64) {
         &Options {
             solver,
             progress: None,
-            use_symmetry: true,
+            use_symmetry,
         },
     )
     .expect("BEM solution");
@@ -82,10 +84,12 @@ fn run(model: &Model, solver: Solver) -> (AddedMass, f64, f64) {
 
 fn main() {
     let lu_all = std::env::var_os("WETMODES_BENCH_LU_ALL").is_some();
+    let use_symmetry = std::env::var_os("WETMODES_BENCH_FULL").is_none();
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
-        "threads {}, load average at start {}",
+        "threads {}, symmetry {}, load average at start {}",
         rayon::current_num_threads(),
+        if use_symmetry { "used" } else { "off" },
         load.split_whitespace()
             .take(3)
             .collect::<Vec<_>>()
@@ -123,7 +127,7 @@ fn main() {
         }
         let mut results: Vec<AddedMass> = Vec::new();
         for solver in solvers {
-            let (a, total, peak) = run(&model, solver);
+            let (a, total, peak) = run(&model, solver, use_symmetry);
             println!(
                 "{:>6} {:>6} {:>8} {:>10.3} {:>9.3} {:>8.3} {:>6} {:>8.0} {} {:>9.1e}",
                 model.mesh.panels.len(),
