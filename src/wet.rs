@@ -1,1 +1,288 @@
-//! Wet analysis: the wet frequencies and mode shapes from [c − ω²(a + A)] p = 0 (eq. 18–19).
+//! Wet analysis: the wet frequencies and mode shapes from [c − ω²(a + A)] p = 0 (paper eq. 18–19).
+//!
+//! a is the diagonal matrix of dry generalized masses (kg·m²), c the diagonal matrix of dry
+//! generalized stiffnesses (N·m), A the generalized added mass (kg·m²). Because a + A is
+//! symmetric positive definite and c is symmetric positive semi-definite, the problem is a
+//! symmetric-definite generalized eigenproblem: with the Cholesky factor a + A = L Lᵀ it becomes
+//! the ordinary symmetric eigenproblem (L⁻¹ c L⁻ᵀ) v = ω² v, and p = L⁻ᵀ v.
+
+use std::fmt;
+
+use nalgebra::DMatrix;
+
+use crate::model::DryMode;
+
+/// The dry mode that contributes most to a wet mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DominantMode {
+    /// Index (0-based) of the dry mode.
+    pub dry_mode: usize,
+    /// Its share of the wet mode, 0..1: a_r p_r² / Σ_s a_s p_s², the fraction of the wet mode's
+    /// dry-structure kinetic energy carried by dry mode r.
+    pub share: f64,
+}
+
+/// The wet modes of a structure.
+#[derive(Clone, Debug)]
+pub struct WetAnalysis {
+    /// Wet natural frequencies in Hz, ascending (0 for a rigid-body mode).
+    pub frequencies_hz: Vec<f64>,
+    /// M×M: column j is wet mode j in dry principal coordinates, normalized so that
+    /// Φᵀ(a + A)Φ = I and Φᵀ c Φ = diag(ω_j²); the sign makes the largest-share entry positive.
+    pub modes: DMatrix<f64>,
+    /// For each wet mode, its dominant dry mode.
+    pub dominant: Vec<DominantMode>,
+}
+
+/// Why the wet analysis failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WetError(pub String);
+
+impl fmt::Display for WetError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for WetError {}
+
+/// Solves c p = ω² (a + A) p for the wet frequencies and modes.
+///
+/// `generalized_masses` a_r > 0 (kg·m²), `generalized_stiffnesses` c_r ≥ 0 (N·m), `added_mass`
+/// A (M×M, kg·m², symmetric). Rigid-body modes (c_r = 0) give wet modes of frequency 0.
+pub fn analyze(
+    generalized_masses: &[f64],
+    generalized_stiffnesses: &[f64],
+    added_mass: &DMatrix<f64>,
+) -> Result<WetAnalysis, WetError> {
+    let m = generalized_masses.len();
+    if generalized_stiffnesses.len() != m || added_mass.nrows() != m || added_mass.ncols() != m {
+        return Err(WetError(format!(
+            "inconsistent sizes: {} generalized masses, {} stiffnesses, added mass {}×{}",
+            m,
+            generalized_stiffnesses.len(),
+            added_mass.nrows(),
+            added_mass.ncols()
+        )));
+    }
+    if m == 0 {
+        return Err(WetError("no modes".to_string()));
+    }
+    for (r, (&a, &c)) in generalized_masses
+        .iter()
+        .zip(generalized_stiffnesses)
+        .enumerate()
+    {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(WetError(format!(
+                "mode {}: generalized mass {a} is not positive",
+                r + 1
+            )));
+        }
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(WetError(format!(
+                "mode {}: generalized stiffness {c} is negative or not finite",
+                r + 1
+            )));
+        }
+    }
+    if added_mass.iter().any(|x| !x.is_finite()) {
+        return Err(WetError(
+            "the added-mass matrix has non-finite entries".to_string(),
+        ));
+    }
+
+    let mut total_mass = added_mass.clone();
+    for r in 0..m {
+        total_mass[(r, r)] += generalized_masses[r];
+    }
+    // Only the symmetric part is meaningful (A is symmetric up to discretization error).
+    let total_mass = (&total_mass + total_mass.transpose()) * 0.5;
+    let cholesky = total_mass.cholesky().ok_or_else(|| {
+        WetError("the total generalized mass a + A is not positive definite".to_string())
+    })?;
+    let l = cholesky.l();
+    let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
+        generalized_stiffnesses,
+    ));
+    // S = L⁻¹ c L⁻ᵀ, formed by two triangular solves.
+    let l_inv_c = l
+        .solve_lower_triangular(&stiffness)
+        .expect("the Cholesky factor has a positive diagonal");
+    let s = l
+        .solve_lower_triangular(&l_inv_c.transpose())
+        .expect("the Cholesky factor has a positive diagonal");
+    let s = (&s + s.transpose()) * 0.5;
+    let eigen = s.symmetric_eigen();
+
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
+    let largest = eigen.eigenvalues.amax().max(f64::MIN_POSITIVE);
+
+    let lt = l.transpose();
+    let mut modes = DMatrix::zeros(m, m);
+    let mut frequencies_hz = Vec::with_capacity(m);
+    let mut dominant = Vec::with_capacity(m);
+    for (j, &k) in order.iter().enumerate() {
+        let lambda = eigen.eigenvalues[k];
+        // c is positive semi-definite, so ω² ≥ 0 exactly; a negative value is round-off of a
+        // rigid-body mode and is only accepted at that size.
+        if lambda < -1e-9 * largest {
+            return Err(WetError(format!(
+                "wet mode {} has ω² = {lambda} < 0: the stiffness is not positive semi-definite",
+                j + 1
+            )));
+        }
+        frequencies_hz.push(lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
+        let v = eigen.eigenvectors.column(k).into_owned();
+        let mut p = lt
+            .solve_upper_triangular(&v)
+            .expect("the Cholesky factor has a positive diagonal");
+        let energy: Vec<f64> = (0..m)
+            .map(|r| generalized_masses[r] * p[r] * p[r])
+            .collect();
+        let total: f64 = energy.iter().sum();
+        let (dry_mode, top) =
+            energy
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |best, (r, &e)| {
+                    if e > best.1 { (r, e) } else { best }
+                });
+        if p[dry_mode] < 0.0 {
+            p = -p;
+        }
+        modes.set_column(j, &p);
+        dominant.push(DominantMode {
+            dry_mode,
+            share: top / total,
+        });
+    }
+    Ok(WetAnalysis {
+        frequencies_hz,
+        modes,
+        dominant,
+    })
+}
+
+/// The wet mode shapes on the mesh nodes (eq. 19): ū_j = Σ_r u_r Φ_rj, in m per unit wet
+/// coordinate, one Vec per wet mode in the order of `analysis`.
+pub fn wet_mode_shapes(dry_modes: &[DryMode], analysis: &WetAnalysis) -> Vec<Vec<[f64; 3]>> {
+    let nodes = dry_modes.first().map_or(0, |mode| mode.shape.len());
+    (0..analysis.modes.ncols())
+        .map(|j| {
+            let mut shape = vec![[0.0; 3]; nodes];
+            for (r, mode) in dry_modes.iter().enumerate() {
+                let weight = analysis.modes[(r, j)];
+                for (out, u) in shape.iter_mut().zip(&mode.shape) {
+                    for k in 0..3 {
+                        out[k] += weight * u[k];
+                    }
+                }
+            }
+            shape
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+    #[test]
+    fn without_added_mass_the_wet_modes_are_the_dry_modes() {
+        let a = [2.0, 1.0, 4.0];
+        let f = [3.0, 1.0, 2.0];
+        let c: Vec<f64> = a
+            .iter()
+            .zip(&f)
+            .map(|(a, f)| a * (TWO_PI * f).powi(2))
+            .collect();
+        let wet = analyze(&a, &c, &DMatrix::zeros(3, 3)).unwrap();
+        for (got, want) in wet.frequencies_hz.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
+        }
+        let dry_order = [1, 2, 0];
+        for (j, d) in wet.dominant.iter().enumerate() {
+            assert_eq!(d.dry_mode, dry_order[j]);
+            assert!((d.share - 1.0).abs() < 1e-12);
+            // Mass-normalized: p = 1/√a_r, positive.
+            let p = wet.modes[(dry_order[j], j)];
+            assert!((p - 1.0 / a[dry_order[j]].sqrt()).abs() < 1e-12);
+        }
+    }
+
+    /// Two modes coupled by added mass: compare with the closed-form 2×2 determinant roots and
+    /// check both orthogonality relations.
+    #[test]
+    fn coupled_two_mode_system_matches_the_characteristic_equation() {
+        let a = [1000.0, 1500.0];
+        let c = [4.0e4, 2.5e5];
+        let added = DMatrix::from_row_slice(2, 2, &[800.0, 300.0, 300.0, 600.0]);
+        let wet = analyze(&a, &c, &added).unwrap();
+        // det(c − λ m) = 0 with m = a + A: m11 m22 − m12² λ² − (c1 m22 + c2 m11) λ + c1 c2 = 0.
+        let (m11, m22, m12) = (a[0] + 800.0, a[1] + 600.0, 300.0);
+        let qa = m11 * m22 - m12 * m12;
+        let qb = -(c[0] * m22 + c[1] * m11);
+        let qc = c[0] * c[1];
+        let disc = (qb * qb - 4.0 * qa * qc).sqrt();
+        let roots = [(-qb - disc) / (2.0 * qa), (-qb + disc) / (2.0 * qa)];
+        for (j, lambda) in roots.iter().enumerate() {
+            let f = lambda.sqrt() / TWO_PI;
+            assert!((wet.frequencies_hz[j] - f).abs() < 1e-12 * f);
+        }
+        let total = DMatrix::from_row_slice(2, 2, &[m11, m12, m12, m22]);
+        let mass = wet.modes.transpose() * &total * &wet.modes;
+        let stiff = wet.modes.transpose()
+            * DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&c))
+            * &wet.modes;
+        for i in 0..2 {
+            for j in 0..2 {
+                let want_mass = if i == j { 1.0 } else { 0.0 };
+                assert!((mass[(i, j)] - want_mass).abs() < 1e-12);
+                let want_stiff = if i == j { roots[i] } else { 0.0 };
+                assert!((stiff[(i, j)] - want_stiff).abs() < 1e-9 * roots[1]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_rigid_body_mode_has_zero_wet_frequency() {
+        let a = [1.0, 1.0];
+        let c = [0.0, (TWO_PI * 2.0).powi(2)];
+        let added = DMatrix::from_row_slice(2, 2, &[0.5, 0.2, 0.2, 0.5]);
+        let wet = analyze(&a, &c, &added).unwrap();
+        assert_eq!(wet.frequencies_hz[0], 0.0);
+        assert!(wet.frequencies_hz[1] < 2.0 && wet.frequencies_hz[1] > 1.0);
+    }
+
+    #[test]
+    fn an_indefinite_total_mass_is_rejected() {
+        let added = DMatrix::from_row_slice(2, 2, &[0.0, 5.0, 5.0, 0.0]);
+        let err = analyze(&[1.0, 1.0], &[1.0, 1.0], &added).unwrap_err();
+        assert!(err.0.contains("not positive definite"), "{err}");
+    }
+
+    #[test]
+    fn wet_shapes_combine_dry_shapes() {
+        let dry = |name: &str, u: f64| DryMode {
+            name: name.to_string(),
+            frequency_hz: 1.0,
+            generalized_mass: 1.0,
+            shape: vec![[u, 0.0, 1.0]],
+        };
+        let modes = [dry("a", 1.0), dry("b", -1.0)];
+        let analysis = WetAnalysis {
+            frequencies_hz: vec![1.0],
+            modes: DMatrix::from_column_slice(2, 1, &[0.5, 0.25]),
+            dominant: vec![DominantMode {
+                dry_mode: 0,
+                share: 0.8,
+            }],
+        };
+        let shapes = wet_mode_shapes(&modes, &analysis);
+        assert_eq!(shapes, vec![vec![[0.25, 0.0, 0.75]]]);
+    }
+}
