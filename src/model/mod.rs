@@ -32,8 +32,16 @@ pub struct Fluid {
     /// Fluid density ρ in kg/m³.
     pub density: f64,
     /// Height of the free surface in m, with the fluid below it (φ = 0 on the plane
-    /// z = free_surface_z, the infinite-frequency limit). `None` means unbounded fluid.
+    /// z = free_surface_z, the infinite-frequency limit). `None` (JSON `null`) means unbounded
+    /// fluid. The field is required in the file: a forgotten free surface is not unbounded fluid.
+    #[serde(deserialize_with = "required_option")]
     pub free_surface_z: Option<f64>,
+}
+
+/// Reads an `Option` that must be present (as a value or `null`): with `deserialize_with`, serde
+/// no longer treats a missing field as `None`.
+fn required_option<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    Option::<f64>::deserialize(d)
 }
 
 /// A validated model: mesh, dry modes and fluid.

@@ -1,20 +1,361 @@
-//! Validation of a model: every check names the item and what is wrong; nothing is fixed or dropped.
+//! Validation of a model: every check names the item and what is wrong; nothing is fixed or
+//! dropped. Items are numbered from 0 (nodes, panels, as in the file) except modes, which are
+//! numbered from 1 and named, as in the FMU's variables.
 
-use super::Model;
+use std::collections::HashMap;
+
+use super::{Model, mesh::Mesh};
+
+/// A panel whose two triangles (split along a diagonal) meet at more than this angle is
+/// "strongly warped": a bilinear element then no longer describes the surface it stands for.
+const MAX_WARP_DEGREES: f64 = 30.0;
+
+/// A panel whose area is below this fraction of its longest edge squared has zero area.
+const MIN_AREA_RATIO: f64 = 1e-8;
 
 /// Checks every invariant the rest of wetmodes relies on; the error is a message naming the item.
 pub(super) fn validate(model: &Model) -> Result<(), String> {
-    let nodes = model.mesh.nodes.len();
-    for (r, mode) in model.modes.iter().enumerate() {
-        if mode.shape.len() != nodes {
+    if model.name.trim().is_empty() {
+        return Err("the model name is empty".to_string());
+    }
+    check_fluid(model)?;
+    check_mesh_indices(&model.mesh)?;
+    check_coincident_nodes(&model.mesh)?;
+    check_panel_geometry(&model.mesh)?;
+    if let Some(z) = model.fluid.free_surface_z {
+        check_below_free_surface(&model.mesh, z)?;
+    }
+    check_edges(&model.mesh, model.fluid.free_surface_z)?;
+    check_normals_point_into_fluid(&model.mesh, model.fluid.free_surface_z)?;
+    check_modes(model)
+}
+
+fn check_fluid(model: &Model) -> Result<(), String> {
+    let density = model.fluid.density;
+    if !(density.is_finite() && density > 0.0) {
+        return Err(format!(
+            "fluid density {density} kg/m³ is not a positive number"
+        ));
+    }
+    if let Some(z) = model.fluid.free_surface_z
+        && !z.is_finite()
+    {
+        return Err(format!("free_surface_z {z} is not a finite number"));
+    }
+    Ok(())
+}
+
+fn check_mesh_indices(mesh: &Mesh) -> Result<(), String> {
+    if mesh.panels.is_empty() {
+        return Err("the mesh has no panels".to_string());
+    }
+    for (i, node) in mesh.nodes.iter().enumerate() {
+        if node.iter().any(|x| !x.is_finite()) {
+            return Err(format!("node {i} has a non-finite coordinate {node:?}"));
+        }
+    }
+    let mut used = vec![false; mesh.nodes.len()];
+    for (p, panel) in mesh.panels.iter().enumerate() {
+        for &n in panel {
+            if n >= mesh.nodes.len() {
+                return Err(format!(
+                    "panel {p} {panel:?} refers to node {n}, but there are only {} nodes",
+                    mesh.nodes.len()
+                ));
+            }
+            used[n] = true;
+        }
+        let [a, b, c, d] = *panel;
+        let triangle_distinct = a != b && b != c && a != c;
+        let quad_distinct = d != a && d != b && d != c;
+        if !triangle_distinct || !(quad_distinct || d == c) {
             return Err(format!(
-                "mode {} (\"{}\") has {} shape vectors for {} nodes",
-                r + 1,
-                mode.name,
-                mode.shape.len(),
-                nodes
+                "panel {p} {panel:?} has a repeated node (only a triangle written as \
+                 [n1, n2, n3, n3] may repeat one)"
+            ));
+        }
+    }
+    if let Some(n) = used.iter().position(|&u| !u) {
+        return Err(format!("node {n} is not used by any panel"));
+    }
+    Ok(())
+}
+
+/// Two nodes at the same place split the surface into pieces that do not see each other.
+fn check_coincident_nodes(mesh: &Mesh) -> Result<(), String> {
+    let tol = mesh.length_tolerance();
+    let mut order: Vec<usize> = (0..mesh.nodes.len()).collect();
+    order.sort_by(|&i, &j| mesh.nodes[i][0].total_cmp(&mesh.nodes[j][0]));
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if mesh.nodes[j][0] - mesh.nodes[i][0] > tol {
+                break;
+            }
+            if distance(mesh.nodes[i], mesh.nodes[j]) <= tol {
+                let (first, second) = (i.min(j), i.max(j));
+                return Err(format!(
+                    "nodes {first} and {second} coincide at {:?}: panels must share nodes, not \
+                     copies of them",
+                    mesh.nodes[first]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
+    for p in 0..mesh.panels.len() {
+        let x = mesh.corners(p);
+        let triangle = Mesh::is_triangle(&mesh.panels[p]);
+        let corners = if triangle { 3 } else { 4 };
+        let longest = (0..corners)
+            .map(|i| distance(x[i], x[(i + 1) % corners]))
+            .fold(0.0, f64::max);
+        // Twice the vector area: exact for a planar panel, the mean normal for a warped one.
+        let vector_area = if triangle {
+            cross(sub(x[1], x[0]), sub(x[2], x[0]))
+        } else {
+            cross(sub(x[2], x[0]), sub(x[3], x[1]))
+        };
+        let area = 0.5 * norm(vector_area);
+        if area <= MIN_AREA_RATIO * longest * longest {
+            return Err(format!("panel {p} {:?} has zero area", mesh.panels[p]));
+        }
+        if triangle {
+            continue;
+        }
+        for i in 0..4 {
+            let corner_normal = cross(sub(x[(i + 1) % 4], x[i]), sub(x[(i + 3) % 4], x[i]));
+            if dot(corner_normal, vector_area) <= 0.0 {
+                return Err(format!(
+                    "panel {p} {:?} is folded or not convex at its corner {} (node {})",
+                    mesh.panels[p],
+                    i + 1,
+                    mesh.panels[p][i]
+                ));
+            }
+        }
+        let warp = angle_degrees(
+            cross(sub(x[1], x[0]), sub(x[2], x[0])),
+            cross(sub(x[2], x[0]), sub(x[3], x[0])),
+        )
+        .max(angle_degrees(
+            cross(sub(x[1], x[0]), sub(x[3], x[0])),
+            cross(sub(x[2], x[1]), sub(x[3], x[1])),
+        ));
+        if warp > MAX_WARP_DEGREES {
+            return Err(format!(
+                "panel {p} {:?} is strongly warped: its two triangles meet at {warp:.1}° \
+                 (at most {MAX_WARP_DEGREES}° allowed)",
+                mesh.panels[p]
             ));
         }
     }
     Ok(())
+}
+
+fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), String> {
+    let tol = mesh.length_tolerance();
+    for (p, panel) in mesh.panels.iter().enumerate() {
+        if panel
+            .iter()
+            .all(|&n| (mesh.nodes[n][2] - free_surface_z).abs() <= tol)
+        {
+            return Err(format!(
+                "panel {p} lies in the free surface z = {free_surface_z} m: a lid or deck is not \
+                 wetted surface"
+            ));
+        }
+        for &n in panel {
+            let z = mesh.nodes[n][2];
+            if z > free_surface_z + tol {
+                return Err(format!(
+                    "panel {p} lies above the free surface z = {free_surface_z} m: its node {n} \
+                     is at z = {z} m (the wetted surface ends at the waterline)"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every edge joins exactly two panels that run along it in opposite directions; only an edge on
+/// the free surface (the waterline) may belong to one panel.
+fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
+    let tol = mesh.length_tolerance();
+    let mut edges: HashMap<(usize, usize), Vec<(usize, bool)>> = HashMap::new();
+    for (p, panel) in mesh.panels.iter().enumerate() {
+        let corners = if Mesh::is_triangle(panel) { 3 } else { 4 };
+        for i in 0..corners {
+            let (a, b) = (panel[i], panel[(i + 1) % corners]);
+            edges
+                .entry((a.min(b), a.max(b)))
+                .or_default()
+                .push((p, a < b));
+        }
+    }
+    let mut sorted: Vec<_> = edges.into_iter().collect();
+    sorted.sort_unstable_by_key(|(edge, _)| *edge);
+    for ((a, b), users) in sorted {
+        match users.as_slice() {
+            [(p, _)] => {
+                let on_free_surface = free_surface_z.is_some_and(|z| {
+                    (mesh.nodes[a][2] - z).abs() <= tol && (mesh.nodes[b][2] - z).abs() <= tol
+                });
+                if !on_free_surface {
+                    let hint = match free_surface_z {
+                        Some(_) => "below the free surface: the wetted surface has a hole",
+                        None => "in unbounded fluid the surface must be closed",
+                    };
+                    return Err(format!("edge ({a}, {b}) belongs to panel {p} only, {hint}"));
+                }
+            }
+            [(p, forward_p), (q, forward_q)] => {
+                if forward_p == forward_q {
+                    return Err(format!(
+                        "panels {p} and {q} have inconsistent orientation: both run along their \
+                         common edge ({a}, {b}) in the same direction"
+                    ));
+                }
+            }
+            more => {
+                let panels: Vec<usize> = more.iter().map(|(p, _)| *p).collect();
+                return Err(format!(
+                    "edge ({a}, {b}) is shared by {} panels {panels:?}: the surface is not a \
+                     manifold",
+                    panels.len()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The volume enclosed by the surface (closed by the free-surface plane if there is one),
+/// V = ∫ (z − z₀) n_z dS by the divergence theorem with z₀ on the lid, is positive when the
+/// normals point out of the body into the fluid.
+fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
+    let z0 = free_surface_z.unwrap_or(0.0);
+    let volume = enclosed_volume(mesh, z0);
+    if volume <= 0.0 {
+        return Err(format!(
+            "the panel normals point into the body (the volume enclosed by the panels as \
+             oriented is {volume:.6e} m³): number each panel's nodes the other way round, so that \
+             (n2 − n1) × (n4 − n1) points into the fluid"
+        ));
+    }
+    Ok(())
+}
+
+/// ∫ (z − z₀) n_z dS over the bilinear panels, by 2×2 Gauss quadrature (exact for bilinear
+/// geometry, whose integrand is a polynomial of degree 3 in each parameter).
+pub(crate) fn enclosed_volume(mesh: &Mesh, z0: f64) -> f64 {
+    let g = 1.0 / 3f64.sqrt();
+    let mut volume = 0.0;
+    for p in 0..mesh.panels.len() {
+        let x = mesh.corners(p);
+        for (s, t) in [(-g, -g), (g, -g), (g, g), (-g, g)] {
+            let n = [
+                0.25 * (1.0 - s) * (1.0 - t),
+                0.25 * (1.0 + s) * (1.0 - t),
+                0.25 * (1.0 + s) * (1.0 + t),
+                0.25 * (1.0 - s) * (1.0 + t),
+            ];
+            let ds = [-(1.0 - t), 1.0 - t, 1.0 + t, -(1.0 + t)].map(|v| 0.25 * v);
+            let dt = [-(1.0 - s), -(1.0 + s), 1.0 + s, 1.0 - s].map(|v| 0.25 * v);
+            let mut pos = [0.0; 3];
+            let mut xs = [0.0; 3];
+            let mut xt = [0.0; 3];
+            for i in 0..4 {
+                for k in 0..3 {
+                    pos[k] += n[i] * x[i][k];
+                    xs[k] += ds[i] * x[i][k];
+                    xt[k] += dt[i] * x[i][k];
+                }
+            }
+            // Weight 1 per point; the Jacobian-scaled normal is xs × xt.
+            volume += (pos[2] - z0) * cross(xs, xt)[2];
+        }
+    }
+    volume
+}
+
+fn check_modes(model: &Model) -> Result<(), String> {
+    if model.modes.is_empty() {
+        return Err("the model has no modes".to_string());
+    }
+    let nodes = model.mesh.nodes.len();
+    let mut names: HashMap<&str, usize> = HashMap::new();
+    for (index, mode) in model.modes.iter().enumerate() {
+        let r = index + 1;
+        if mode.name.trim().is_empty() {
+            return Err(format!("mode {r} has an empty name"));
+        }
+        if let Some(first) = names.insert(mode.name.as_str(), r) {
+            return Err(format!(
+                "modes {first} and {r} have the same name \"{}\"",
+                mode.name
+            ));
+        }
+        let label = format!("mode {r} (\"{}\")", mode.name);
+        if !(mode.frequency_hz.is_finite() && mode.frequency_hz >= 0.0) {
+            return Err(format!(
+                "{label} has frequency {} Hz: it must be zero (rigid body) or positive",
+                mode.frequency_hz
+            ));
+        }
+        if !(mode.generalized_mass.is_finite() && mode.generalized_mass > 0.0) {
+            return Err(format!(
+                "{label} has generalized mass {} kg·m²: it must be positive",
+                mode.generalized_mass
+            ));
+        }
+        if mode.shape.len() != nodes {
+            return Err(format!(
+                "{label} has {} shape vectors for {nodes} nodes",
+                mode.shape.len()
+            ));
+        }
+        if let Some(n) = mode
+            .shape
+            .iter()
+            .position(|u| u.iter().any(|x| !x.is_finite()))
+        {
+            return Err(format!(
+                "{label} has a non-finite displacement {:?} at node {n}",
+                mode.shape[n]
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    norm(sub(a, b))
+}
+
+fn angle_degrees(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let c = dot(a, b) / (norm(a) * norm(b));
+    c.clamp(-1.0, 1.0).acos().to_degrees()
 }
