@@ -414,3 +414,18 @@ fn duplicate_mode_names_and_no_modes() {
         "the model has no modes",
     );
 }
+
+/// The analytic bodies the BEM tests use are valid models (in the fluid they are made for).
+#[test]
+fn analytic_bodies_pass_validation() {
+    use wetmodes::example::bodies;
+    let check = |fluid: Fluid, mesh: Mesh| {
+        let modes = vec![heave(&mesh)];
+        build(fluid, mesh, modes).unwrap();
+    };
+    check(unbounded(), bodies::sphere(1.0, 6));
+    check(floating(), bodies::floating_hemisphere(1.0, 6));
+    check(unbounded(), bodies::spheroid([3.0, 1.0, 1.0], 6));
+    check(unbounded(), bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], false));
+    check(floating(), bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], true));
+}
