@@ -27,13 +27,39 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Linear solver: `iterative` (GMRES, all modes together) or `lu` (dense LU, reference).
+        #[arg(long, value_enum, default_value_t = SolverChoice::Iterative)]
+        solver: SolverChoice,
+        /// Relative residual at which the iterative solver stops.
+        #[arg(long, default_value_t = 1e-8)]
+        tolerance: f64,
     },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SolverChoice {
+    Iterative,
+    Lu,
+}
+
+impl SolverChoice {
+    fn with_tolerance(self, relative_tolerance: f64) -> wetmodes::bem::Solver {
+        match self {
+            SolverChoice::Iterative => wetmodes::bem::Solver::Iterative { relative_tolerance },
+            SolverChoice::Lu => wetmodes::bem::Solver::DenseLu,
+        }
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Analyze { model, json } => cli::analyze(&model, json),
+        Command::Analyze {
+            model,
+            json,
+            solver,
+            tolerance,
+        } => cli::analyze(&model, json, solver.with_tolerance(tolerance)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -426,6 +426,12 @@ fn analytic_bodies_pass_validation() {
     check(unbounded(), bodies::sphere(1.0, 6));
     check(floating(), bodies::floating_hemisphere(1.0, 6));
     check(unbounded(), bodies::spheroid([3.0, 1.0, 1.0], 6));
-    check(unbounded(), bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], false));
-    check(floating(), bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], true));
+    check(
+        unbounded(),
+        bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], false),
+    );
+    check(
+        floating(),
+        bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], true),
+    );
 }
