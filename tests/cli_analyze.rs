@@ -1,0 +1,99 @@
+//! `wetmodes analyze` end to end: the table, the JSON report, and errors on stderr.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use wetmodes::example::bodies;
+
+fn wetmodes() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+}
+
+/// A floating hemisphere (R = 1 m, 192 panels) with two radial modes, written to a temp file.
+fn hemisphere_file(name: &str) -> PathBuf {
+    let model = bodies::floating_hemisphere_model(1.0, 8, &[(1, 2.0, 500.0), (3, 5.0, 300.0)])
+        .expect("the example model is valid");
+    let path =
+        std::env::temp_dir().join(format!("wetmodes-cli-{}-{name}.json", std::process::id()));
+    std::fs::write(&path, model.to_json()).unwrap();
+    path
+}
+
+#[test]
+fn json_report_has_the_documented_fields_and_consistent_values() {
+    let path = hemisphere_file("json");
+    let output = wetmodes()
+        .args(["analyze", path.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let a = report["added_mass"].as_array().unwrap();
+    assert_eq!(a.len(), 2);
+    assert_eq!(report["dry_frequencies_hz"], serde_json::json!([2.0, 5.0]));
+    let wet = report["wet_frequencies_hz"].as_array().unwrap();
+    // Radial modes of a hemisphere do not couple, so each wet frequency is its dry frequency
+    // lowered by √(a/(a + A)) with A = ½·4πρR³/((n+1)(2n+1)).
+    for (j, (n, f, mass)) in [(1, 2.0, 500.0), (3, 5.0, 300.0)].into_iter().enumerate() {
+        let exact_a = 0.5 * bodies::sphere_radial_added_mass(1025.0, 1.0, n);
+        let computed_a = a[j][j].as_f64().unwrap();
+        // The coarse 192-panel mesh is within 3 % (the BEM tests prove the fine-mesh accuracy);
+        // here the point is that the report is consistent with the eigenproblem.
+        assert!(
+            (computed_a / exact_a - 1.0).abs() < 0.03,
+            "A{j}{j} = {computed_a} vs {exact_a}"
+        );
+        let expected = f * (mass / (mass + computed_a)).sqrt();
+        let got = wet[j].as_f64().unwrap();
+        assert!(
+            (got / expected - 1.0).abs() < 1e-3,
+            "wet {got} vs {expected}"
+        );
+    }
+    assert_eq!(report["mesh"]["panels"], 192);
+    assert!(report["asymmetry"].as_f64().unwrap() < 1e-2);
+    assert_eq!(report["wet_modes"].as_array().unwrap().len(), 2);
+    for key in ["assembly", "solve", "total"] {
+        assert!(report["timings_s"][key].as_f64().unwrap() >= 0.0);
+    }
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn table_names_the_dominant_dry_modes() {
+    let path = hemisphere_file("table");
+    let output = wetmodes()
+        .args(["analyze", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(text.contains("1 radial P1"), "{text}");
+    assert!(text.contains("2 radial P3"), "{text}");
+    assert!(text.contains("wet/dry"), "{text}");
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn a_bad_model_exits_non_zero_with_the_message_on_stderr() {
+    let path = std::env::temp_dir().join(format!("wetmodes-cli-{}-bad.json", std::process::id()));
+    std::fs::write(&path, r#"{"format": "wetmodes-model", "version": 7}"#).unwrap();
+    let output = wetmodes()
+        .args(["analyze", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert!(stderr.contains("unsupported format version 7"), "{stderr}");
+    assert!(stderr.contains(path.to_str().unwrap()), "{stderr}");
+    assert!(output.stdout.is_empty());
+    std::fs::remove_file(path).ok();
+}
