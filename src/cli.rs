@@ -16,6 +16,7 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
     let options = bem::Options {
         solver,
         progress: Some(Arc::new(|message: &str| eprintln!("wetmodes: {message}"))),
+        ..bem::Options::default()
     };
     let added = bem::generalized_added_mass(&model, &options)
         .map_err(|e| format!("{}: {e}", path.display()))?;

@@ -36,18 +36,18 @@ fn json_report_has_the_documented_fields_and_consistent_values() {
     assert_eq!(a.len(), 2);
     assert_eq!(report["dry_frequencies_hz"], serde_json::json!([2.0, 5.0]));
     let wet = report["wet_frequencies_hz"].as_array().unwrap();
-    // Radial modes of a hemisphere do not couple, so each wet frequency is its dry frequency
-    // lowered by √(a/(a + A)) with A = ½·4πρR³/((n+1)(2n+1)).
-    for (j, (n, f, mass)) in [(1, 2.0, 500.0), (3, 5.0, 300.0)].into_iter().enumerate() {
-        let exact_a = 0.5 * bodies::sphere_radial_added_mass(1025.0, 1.0, n);
-        let computed_a = a[j][j].as_f64().unwrap();
-        // The coarse 192-panel mesh is within 3 % (the BEM tests prove the fine-mesh accuracy);
-        // here the point is that the report is consistent with the eigenproblem.
-        assert!(
-            (computed_a / exact_a - 1.0).abs() < 0.03,
-            "A{j}{j} = {computed_a} vs {exact_a}"
-        );
-        let expected = f * (mass / (mass + computed_a)).sqrt();
+    // The report carries what the library computes for the same model (its accuracy against
+    // the analytic added mass is the BEM tests' business).
+    let model = wetmodes::model::Model::from_file(&path).unwrap();
+    let library = wetmodes::bem::generalized_added_mass(&model, &Default::default()).unwrap();
+    for (j, (f, mass)) in [(2.0, 500.0), (5.0, 300.0)].into_iter().enumerate() {
+        for k in 0..2 {
+            let reported = a[j][k].as_f64().unwrap();
+            assert!((reported - library.matrix[(j, k)]).abs() <= 1e-9 * library.matrix[(j, j)]);
+        }
+        // Radial modes of a hemisphere hardly couple, so each wet frequency is close to its
+        // dry frequency lowered by √(a/(a + A_jj)).
+        let expected = f * (mass / (mass + library.matrix[(j, j)])).sqrt();
         let got = wet[j].as_f64().unwrap();
         assert!(
             (got / expected - 1.0).abs() < 1e-3,
