@@ -35,6 +35,12 @@ use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
 const FAR_RATIO: f64 = 4.0;
 /// Elements between [`NEAR_RATIO`] and [`FAR_RATIO`] sizes away use the 4 × 4 rule; nearer ones
 /// are subdivided (in the parameter square) until every piece is that far.
+///
+/// Study (floating hemisphere, 4 800 panels, errors of heave/P1/P3/P5 against exact): with
+/// FAR_RATIO 3, 4, 6, 8 the heave error reads −1.1924e-3, −1.1922e-3, −1.1921e-3, −1.1921e-3
+/// (the others move in the 5th digit at most); NEAR_RATIO 1.5, 2, 3 leave all four unchanged to
+/// 5 digits. The quadrature is thus ~1e-7 of A, far below the discretization error. On the
+/// sphere, 4 × 4 on every element with subdivision below 4 sizes changes no printed digit.
 const NEAR_RATIO: f64 = 2.0;
 /// Subdivision levels at most (a piece is then 1/256 of the element).
 const MAX_DEPTH: usize = 8;
