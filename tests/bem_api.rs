@@ -32,3 +32,16 @@ fn default_options_progress_and_diagnostics() {
     assert!(a.asymmetry > 0.0 && a.asymmetry < 1e-3);
     assert_eq!(a.potentials.shape(), (model.mesh.nodes.len(), 2));
 }
+
+#[test]
+fn a_tolerance_outside_zero_one_is_an_error() {
+    let model = bodies::floating_hemisphere_model(1.0, 4, &[(1, 1.0, 1000.0)]).unwrap();
+    for relative_tolerance in [0.0, -1e-8, 1.0, f64::NAN] {
+        let options = Options {
+            solver: Solver::Iterative { relative_tolerance },
+            ..Options::default()
+        };
+        let error = bem::generalized_added_mass(&model, &options).unwrap_err();
+        assert!(error.0.contains("relative tolerance"), "{error}");
+    }
+}

@@ -125,6 +125,14 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     if mesh.panels.is_empty() {
         return Err(BemError(format!("model \"{}\" has no panels", model.name)));
     }
+    if let Solver::Iterative { relative_tolerance } = options.solver {
+        if !(relative_tolerance > 0.0 && relative_tolerance < 1.0) {
+            return Err(BemError(format!(
+                "the iterative solver's relative tolerance must lie in (0, 1), not \
+                 {relative_tolerance:e}"
+            )));
+        }
+    }
     let free_surface_z = model.fluid.free_surface_z;
     let mut on_free_surface = vec![false; mesh.nodes.len()];
     if let Some(z) = free_surface_z {
