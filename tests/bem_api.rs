@@ -21,9 +21,9 @@ fn default_options_progress_and_diagnostics() {
         .expect("valid example");
     let a = bem::generalized_added_mass(&model, &options).expect("BEM solution");
     let messages = messages.lock().unwrap();
-    // Two half-size problems (assembling, solving each) and the summary.
+    // Assembling (both halves of the symmetric problem at once), solving, the summary.
     assert!(a.symmetry_used);
-    assert_eq!(messages.len(), 5, "{messages:?}");
+    assert_eq!(messages.len(), 3, "{messages:?}");
     assert!(messages.last().unwrap().contains("asymmetry"));
     assert!(a.iterations.is_some_and(|i| i > 0));
     assert!(a.timings.assembly_s > 0.0 && a.timings.solve_s >= 0.0);

@@ -270,80 +270,175 @@ fn subdivide(
     }
 }
 
-/// Assembles the system for the unknowns `unknowns` (node indices, in unknown order);
-/// `unknown_of[node]` is the inverse map (None for a waterline node, where φ = 0).
+/// One system to form from the assembled rows.
+pub(crate) struct Target {
+    /// Its unknowns are the first `unknowns` nodes of the row order.
+    pub unknowns: usize,
+    /// The factor on the second image group (the mirror images): +1 for the part symmetric in
+    /// y, −1 for the antisymmetric part; unused with a single group.
+    pub parity: f64,
+    /// Its modes among the discretization's modes.
+    pub modes: std::ops::Range<usize>,
+}
+
+/// An image of a collocation point: its group, position and sign, and whether it is the node
+/// itself (then singular on the elements holding the node).
+#[derive(Clone, Copy)]
+struct Source {
+    group: usize,
+    y: [f64; 3],
+    sign: f64,
+    on_node: bool,
+}
+
+/// A block of consecutive rows of every target that has them.
+struct Block<'a> {
+    first: usize,
+    rows: usize,
+    matrices: Vec<Option<&'a mut [f64]>>,
+    rhs: Vec<Option<&'a mut [f64]>>,
+    free_terms: Vec<Option<&'a mut [f64]>>,
+}
+
+/// Assembles the collocation rows at the nodes `order` (each target's unknowns are a prefix of
+/// it) for the image `groups` (the first holds the direct term), and forms each target's system
+/// from them: the double-layer and single-layer integrals of the second group enter with the
+/// target's parity. Both parities of a symmetric problem thus share one pass over the elements.
 pub(crate) fn assemble(
     mesh: &Mesh,
     disc: &Discretization,
-    images: &[Image],
-    unknowns: &[usize],
-    unknown_of: &[Option<usize>],
-) -> Result<System, BemError> {
-    let n = unknowns.len();
-    let m = disc.modes.len();
+    groups: &[Vec<Image>],
+    order: &[usize],
+    targets: &[Target],
+) -> Result<Vec<System>, BemError> {
+    let total_modes = disc.modes.len();
     let nodes = mesh.nodes.len();
     let tolerance = mesh.length_tolerance();
-    let mut matrix = vec![0.0; n * n];
-    let mut rhs = vec![0.0; n * m];
-    let mut free_terms = vec![0.0; n];
+    let mut systems: Vec<System> = targets
+        .iter()
+        .map(|t| System {
+            matrix: vec![0.0; t.unknowns * t.unknowns],
+            rhs: vec![0.0; t.unknowns * t.modes.len()],
+            free_terms: vec![0.0; t.unknowns],
+        })
+        .collect();
+    let block_count = order.len().div_ceil(ROW_BLOCK);
+    let mut chunks: Vec<_> = systems
+        .iter_mut()
+        .zip(targets)
+        .map(|(system, t)| {
+            (
+                system.matrix.chunks_mut((t.unknowns * ROW_BLOCK).max(1)),
+                system.rhs.chunks_mut((t.modes.len() * ROW_BLOCK).max(1)),
+                system.free_terms.chunks_mut(ROW_BLOCK),
+            )
+        })
+        .collect();
+    let blocks: Vec<Block> = (0..block_count)
+        .map(|b| {
+            let first = b * ROW_BLOCK;
+            let mut block = Block {
+                first,
+                rows: ROW_BLOCK.min(order.len() - first),
+                matrices: Vec::new(),
+                rhs: Vec::new(),
+                free_terms: Vec::new(),
+            };
+            for (t, (matrix, rhs, free)) in targets.iter().zip(&mut chunks) {
+                let has = first < t.unknowns;
+                block.matrices.push(has.then(|| matrix.next()).flatten());
+                block.rhs.push(has.then(|| rhs.next()).flatten());
+                block.free_terms.push(has.then(|| free.next()).flatten());
+            }
+            block
+        })
+        .collect();
+    let group_count = groups.len();
     // Rows are assembled in blocks that sweep the elements together, so that each element's
     // samples are read from memory once per block rather than once per row.
-    matrix
-        .par_chunks_mut(n * ROW_BLOCK)
-        .zip(rhs.par_chunks_mut(m * ROW_BLOCK))
-        .zip(free_terms.par_chunks_mut(ROW_BLOCK))
-        .enumerate()
-        .try_for_each_init(
-            || vec![0.0; nodes * ROW_BLOCK],
-            |scratch, (block, ((matrix_rows, b), c))| {
-                let first = block * ROW_BLOCK;
-                let rows_here = c.len();
-                scratch.iter_mut().for_each(|v| *v = 0.0);
-                b.iter_mut().for_each(|v| *v = 0.0);
-                let mut rows: Vec<Row> = scratch
-                    .chunks_mut(nodes)
-                    .zip(b.chunks_mut(m))
-                    .take(rows_here)
-                    .map(|(double_layer, rhs)| Row {
-                        double_layer,
-                        closed: 0.0,
-                        rhs,
-                    })
-                    .collect();
-                // The images of each ξ: an image that falls on ξ itself (the direct term, or the
-                // mirror y → −y of a node on the plane y = 0) is singular on the elements
-                // holding ξ.
-                let sources: Vec<Vec<([f64; 3], f64, bool)>> = (first..first + rows_here)
-                    .map(|i| {
-                        let xi = mesh.nodes[unknowns[i]];
-                        images
-                            .iter()
-                            .map(|image| {
+    blocks.into_par_iter().try_for_each_init(
+        || {
+            (
+                vec![0.0; nodes * ROW_BLOCK * group_count],
+                vec![0.0; total_modes * ROW_BLOCK * group_count],
+            )
+        },
+        |(scratch, scratch_rhs), mut block| {
+            let Block { first, rows, .. } = block;
+            scratch.iter_mut().for_each(|v| *v = 0.0);
+            scratch_rhs.iter_mut().for_each(|v| *v = 0.0);
+            // rows[r * G + g]: row r's integrals over image group g.
+            let mut partial: Vec<Row> = scratch
+                .chunks_mut(nodes)
+                .zip(scratch_rhs.chunks_mut(total_modes.max(1)))
+                .take(rows * group_count)
+                .map(|(double_layer, rhs)| Row {
+                    double_layer,
+                    closed: 0.0,
+                    rhs,
+                })
+                .collect();
+            // The images of each ξ: an image that falls on ξ itself (the direct term, or the
+            // mirror y → −y of a node on the plane y = 0) is singular on the elements holding ξ.
+            let sources: Vec<Vec<Source>> = (first..first + rows)
+                .map(|i| {
+                    let xi = mesh.nodes[order[i]];
+                    groups
+                        .iter()
+                        .enumerate()
+                        .flat_map(|(g, images)| {
+                            images.iter().map(move |image| {
                                 let y = image.source(xi);
-                                (y, image.sign, distance(y, xi) <= tolerance)
+                                Source {
+                                    group: g,
+                                    y,
+                                    sign: image.sign,
+                                    on_node: distance(y, xi) <= tolerance,
+                                }
                             })
-                            .collect()
-                    })
-                    .collect();
-                for index in 0..disc.elements.len() {
-                    for (r, row) in rows.iter_mut().enumerate() {
-                        let holds_node = &disc.node_elements[unknowns[first + r]];
-                        for &(y, sign, on_node) in &sources[r] {
-                            let corner = on_node
-                                .then(|| holds_node.iter().find(|(el, _)| *el == index))
-                                .flatten();
-                            match corner {
-                                Some(&(_, corner)) => singular(disc, index, corner, y, sign, row),
-                                None => integrate_regular(disc, index, y, sign, row),
-                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            for index in 0..disc.elements.len() {
+                for r in 0..rows {
+                    let holds_node = &disc.node_elements[order[first + r]];
+                    for &Source {
+                        group,
+                        y,
+                        sign,
+                        on_node,
+                    } in &sources[r]
+                    {
+                        let row = &mut partial[r * group_count + group];
+                        let corner = on_node
+                            .then(|| holds_node.iter().find(|(el, _)| *el == index))
+                            .flatten();
+                        match corner {
+                            Some(&(_, corner)) => singular(disc, index, corner, y, sign, row),
+                            None => integrate_regular(disc, index, y, sign, row),
                         }
                     }
                 }
-                for (r, row) in rows.iter_mut().enumerate() {
-                    let i = first + r;
-                    let node = unknowns[i];
-                    let free_term = 1.0 + row.closed;
-                    let diagonal = free_term - row.double_layer[node];
+            }
+            for r in 0..rows {
+                let i = first + r;
+                let node = order[i];
+                let group_rows = &partial[r * group_count..(r + 1) * group_count];
+                let free_term = 1.0 + group_rows.iter().map(|row| row.closed).sum::<f64>();
+                for (t, target) in targets.iter().enumerate() {
+                    if i >= target.unknowns {
+                        continue;
+                    }
+                    let weight = |g: usize| if g == 0 { 1.0 } else { target.parity };
+                    let h = |j: usize| -> f64 {
+                        group_rows
+                            .iter()
+                            .enumerate()
+                            .map(|(g, row)| weight(g) * row.double_layer[j])
+                            .sum()
+                    };
+                    let diagonal = free_term - h(node);
                     if !(diagonal.is_finite() && diagonal > 0.0) {
                         return Err(BemError(format!(
                             "node {node} at {:?}: the collocation equation has diagonal \
@@ -351,24 +446,30 @@ pub(crate) fn assemble(
                             mesh.nodes[node]
                         )));
                     }
+                    let n = target.unknowns;
+                    let matrix_rows = block.matrices[t].as_deref_mut().expect("rows of target");
                     let matrix_row = &mut matrix_rows[r * n..(r + 1) * n];
-                    for (j, &h) in row.double_layer.iter().enumerate() {
-                        if let Some(u) = unknown_of[j] {
-                            matrix_row[u] = -h / diagonal;
-                        }
+                    for (u, &j) in order[..n].iter().enumerate() {
+                        matrix_row[u] = -h(j) / diagonal;
                     }
                     matrix_row[i] = 1.0;
-                    row.rhs.iter_mut().for_each(|v| *v /= diagonal);
-                    c[r] = free_term;
+                    let m = target.modes.len();
+                    let rhs = block.rhs[t].as_deref_mut().expect("rows of target");
+                    for (k, mode) in target.modes.clone().enumerate() {
+                        let b: f64 = group_rows
+                            .iter()
+                            .enumerate()
+                            .map(|(g, row)| weight(g) * row.rhs[mode])
+                            .sum();
+                        rhs[r * m + k] = b / diagonal;
+                    }
+                    block.free_terms[t].as_deref_mut().expect("rows of target")[r] = free_term;
                 }
-                Ok(())
-            },
-        )?;
-    Ok(System {
-        matrix,
-        rhs,
-        free_terms,
-    })
+            }
+            Ok(())
+        },
+    )?;
+    Ok(systems)
 }
 
 /// Adds the integrals over element `index` whose corner `corner` is the source point `y`:

@@ -40,26 +40,27 @@ impl Image {
     }
 }
 
-/// The image terms of a fluid, the direct term first. `mirror_parity` adds the mirror in the
-/// plane y = 0 with that sign (+1 for the part of a solution symmetric in y, −1 antisymmetric),
-/// for a problem posed on the half y > 0 of a symmetric surface.
-pub(crate) fn images(free_surface_z: Option<f64>, mirror_parity: Option<f64>) -> Vec<Image> {
+/// The image terms of a fluid, the direct term first.
+pub(crate) fn images(free_surface_z: Option<f64>) -> Vec<Image> {
     let mut list = vec![Image::DIRECT];
     if let Some(z) = free_surface_z {
         list.push(Image::free_surface(z));
     }
-    if let Some(parity) = mirror_parity {
-        let mirrored: Vec<Image> = list
-            .iter()
-            .map(|image| Image {
-                scale: [image.scale[0], -image.scale[1], image.scale[2]],
-                offset: image.offset,
-                sign: parity * image.sign,
-            })
-            .collect();
-        list.extend(mirrored);
-    }
     list
+}
+
+/// The mirror images in the plane y = 0 of `images`, with their signs: for a problem posed on
+/// the half y > 0 of a surface symmetric in y, they enter with +1 for the part of the solution
+/// symmetric in y and −1 for the antisymmetric part.
+pub(crate) fn mirrored(images: &[Image]) -> Vec<Image> {
+    images
+        .iter()
+        .map(|image| Image {
+            scale: [image.scale[0], -image.scale[1], image.scale[2]],
+            offset: image.offset,
+            sign: image.sign,
+        })
+        .collect()
 }
 
 pub(crate) const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;

@@ -26,7 +26,7 @@ use std::time::Instant;
 
 use nalgebra::DMatrix;
 
-use crate::model::{DryMode, Mesh, Model};
+use crate::model::{Mesh, Model};
 
 /// A sink for progress messages of long computations (the CLI prints them on stderr, the FMU
 /// sends them to the master's logger).
@@ -147,84 +147,95 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
         None
     };
 
-    // One problem (the full one, or one parity of the symmetric one): its surface, modes,
-    // images and the nodes whose potential it solves for.
-    struct Problem {
-        mesh: Mesh,
-        modes: Vec<DryMode>,
-        images: Vec<kernel::Image>,
-        unknowns: Vec<usize>,
-        parity: f64,
-    }
-    let problems: Vec<Problem> = match &mirror {
-        None => vec![Problem {
-            mesh: mesh.clone(),
-            modes: modes.clone(),
-            images: kernel::images(free_surface_z, None),
-            unknowns: (0..mesh.nodes.len())
+    // The surface and modes integrated over, the image groups, the row order, and the systems:
+    // the full problem, or the two parities of a symmetric one on its half y > 0.
+    let direct = kernel::images(free_surface_z);
+    let (surface, all_modes, groups, order, targets) = match &mirror {
+        None => (
+            mesh.clone(),
+            modes.clone(),
+            vec![direct],
+            (0..mesh.nodes.len())
                 .filter(|&i| !on_free_surface[i])
-                .collect(),
-            parity: 1.0,
-        }],
-        Some(mirror) => [1.0, -1.0]
-            .map(|parity| {
-                let half = Mesh {
-                    nodes: mesh.nodes.clone(),
-                    panels: mirror.half_panels.iter().map(|&p| mesh.panels[p]).collect(),
-                };
-                let mut used = vec![false; mesh.nodes.len()];
-                half.panels.iter().flatten().for_each(|&n| used[n] = true);
-                // The antisymmetric part vanishes on the plane y = 0: not an unknown there.
-                let unknowns = (0..mesh.nodes.len())
-                    .filter(|&i| used[i] && !on_free_surface[i])
-                    .filter(|&i| parity > 0.0 || mirror.node[i] != i)
-                    .collect();
-                Problem {
-                    mesh: half,
-                    modes: mirror.modes_with_parity(modes, parity),
-                    images: kernel::images(free_surface_z, Some(parity)),
-                    unknowns,
-                    parity,
-                }
-            })
-            .into(),
+                .collect::<Vec<usize>>(),
+            vec![assembly::Target {
+                unknowns: mesh.nodes.len() - on_free_surface.iter().filter(|&&w| w).count(),
+                parity: 1.0,
+                modes: 0..m,
+            }],
+        ),
+        Some(mirror) => {
+            let half = Mesh {
+                nodes: mesh.nodes.clone(),
+                panels: mirror.half_panels.iter().map(|&p| mesh.panels[p]).collect(),
+            };
+            let mut used = vec![false; mesh.nodes.len()];
+            half.panels.iter().flatten().for_each(|&n| used[n] = true);
+            let wetted = |i: &usize| used[*i] && !on_free_surface[*i];
+            // Nodes off the plane y = 0 first: they are the antisymmetric part's unknowns (it
+            // vanishes on the plane); the symmetric part has the plane's nodes too.
+            let mut order: Vec<usize> = (0..mesh.nodes.len())
+                .filter(wetted)
+                .filter(|&i| mirror.node[i] != i)
+                .collect();
+            let off_plane = order.len();
+            order.extend(
+                (0..mesh.nodes.len())
+                    .filter(wetted)
+                    .filter(|&i| mirror.node[i] == i),
+            );
+            let mut parts = mirror.modes_with_parity(modes, 1.0);
+            parts.extend(mirror.modes_with_parity(modes, -1.0));
+            let mirror_images = kernel::mirrored(&direct);
+            (
+                half,
+                parts,
+                vec![direct, mirror_images],
+                order.clone(),
+                vec![
+                    assembly::Target {
+                        unknowns: order.len(),
+                        parity: 1.0,
+                        modes: 0..m,
+                    },
+                    assembly::Target {
+                        unknowns: off_plane,
+                        parity: -1.0,
+                        modes: m..2 * m,
+                    },
+                ],
+            )
+        }
     };
 
+    say(&format!(
+        "BEM: assembling {} collocation equations over {} panels for {m} modes{}",
+        order.len(),
+        surface.panels.len(),
+        if mirror.is_some() {
+            " (half of a mesh symmetric in y)"
+        } else {
+            ""
+        }
+    ));
+    let start = Instant::now();
+    let disc = assembly::Discretization::new(&surface, &all_modes);
+    let systems = assembly::assemble(&surface, &disc, &groups, &order, &targets)?;
+    let mut timings = Timings {
+        assembly_s: start.elapsed().as_secs_f64(),
+        solve_s: 0.0,
+    };
+
+    say("BEM: solving");
+    let start = Instant::now();
     let mut potentials = DMatrix::<f64>::zeros(mesh.nodes.len(), m);
     let mut free_terms = vec![None; mesh.nodes.len()];
-    let mut timings = Timings::default();
     let mut iterations = None;
-    for problem in &problems {
-        let n = problem.unknowns.len();
+    for (system, target) in systems.iter().zip(&targets) {
+        let n = target.unknowns;
         if n == 0 {
             continue;
         }
-        let mut unknown_of = vec![None; mesh.nodes.len()];
-        for (u, &node) in problem.unknowns.iter().enumerate() {
-            unknown_of[node] = Some(u);
-        }
-        say(&format!(
-            "BEM: assembling {n} collocation equations over {} panels for {m} modes{}",
-            problem.mesh.panels.len(),
-            match (&mirror, problem.parity > 0.0) {
-                (None, _) => "",
-                (Some(_), true) => " (symmetric part)",
-                (Some(_), false) => " (antisymmetric part)",
-            }
-        ));
-        let start = Instant::now();
-        let disc = assembly::Discretization::new(&problem.mesh, &problem.modes);
-        let system = assembly::assemble(
-            &problem.mesh,
-            &disc,
-            &problem.images,
-            &problem.unknowns,
-            &unknown_of,
-        )?;
-        timings.assembly_s += start.elapsed().as_secs_f64();
-
-        say("BEM: solving");
-        let start = Instant::now();
         let phi = match options.solver {
             Solver::DenseLu => solve::dense_lu(&system.matrix, &system.rhs, n, m),
             Solver::Iterative { relative_tolerance } => {
@@ -234,21 +245,19 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
                 phi
             }
         };
-        timings.solve_s += start.elapsed().as_secs_f64();
-        for (u, &node) in problem.unknowns.iter().enumerate() {
+        for (u, &node) in order[..n].iter().enumerate() {
             let image = mirror.as_ref().map_or(node, |mirror| mirror.node[node]);
             for r in 0..m {
                 potentials[(node, r)] += phi[(u, r)];
                 if image != node {
-                    potentials[(image, r)] += problem.parity * phi[(u, r)];
+                    potentials[(image, r)] += target.parity * phi[(u, r)];
                 }
             }
-            if problem.parity > 0.0 {
-                free_terms[node] = Some(system.free_terms[u]);
-                free_terms[image] = Some(system.free_terms[u]);
-            }
+            free_terms[node] = Some(system.free_terms[u]);
+            free_terms[image] = Some(system.free_terms[u]);
         }
     }
+    timings.solve_s = start.elapsed().as_secs_f64();
     if potentials.iter().any(|v| !v.is_finite()) {
         return Err(BemError(format!(
             "model \"{}\": the collocation system is singular (non-finite potentials)",
