@@ -83,7 +83,8 @@ fn dense_lu_and_gmres_agree_to_the_iterative_tolerance() {
         },
     );
     let iterations = iterative.iterations.expect("GMRES reports its iterations");
-    // Second-kind equation, Jacobi-scaled: 1e-10 takes 9 matrix products here (including the residual checks).
+    // Second-kind equation, Jacobi-scaled: 1e-10 takes 10 matrix products here, summed over the
+    // two half-size problems of the symmetric sphere and including the residual checks.
     assert!(iterations < 40, "{iterations} iterations");
     let difference = (&iterative.matrix - &reference.matrix).norm() / reference.matrix.norm();
     assert!(difference < 1e-8, "relative difference {difference:e}");

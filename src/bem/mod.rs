@@ -4,7 +4,7 @@
 //! Neumann problem ∇²φ_r = 0 in the fluid, ∂φ_r/∂n = u_r·n on the wetted surface S (n out of the
 //! body into the fluid), φ_r = 0 on the free surface (infinite-frequency limit, by the method of
 //! images), φ_r → 0 far away. The boundary integral equation is collocated at the mesh nodes on
-//! linear isoparametric quadrilaterals ([`assembly`] states it with its signs); nodes on the free
+//! linear isoparametric quadrilaterals (src/bem/assembly.rs states it with its signs); nodes on the free
 //! surface carry φ = 0 and are not collocated. Then
 //!
 //!   A_kr = −ρ ∫_S φ_r u_k·n dS  (kg·m²),
@@ -208,6 +208,12 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
         }
     };
 
+    if order.is_empty() {
+        return Err(BemError(format!(
+            "model \"{}\": every node lies on the free surface, nothing is wetted",
+            model.name
+        )));
+    }
     say(&format!(
         "BEM: assembling {} collocation equations over {} panels for {m} modes{}",
         order.len(),
