@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cli;
+mod cli_fmu;
 
 #[derive(Parser)]
 #[command(
@@ -34,6 +35,8 @@ enum Command {
         #[arg(long, default_value_t = 1e-8)]
         tolerance: f64,
     },
+    /// Package a model as an FMI 2.0 co-simulation FMU.
+    Fmu(cli_fmu::FmuArgs),
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -60,6 +63,7 @@ fn main() -> ExitCode {
             solver,
             tolerance,
         } => cli::analyze(&model, json, solver.with_tolerance(tolerance)),
+        Command::Fmu(args) => cli_fmu::fmu(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,15 +31,13 @@ fn parameters(zeta: &[f64], p0: &[f64], v0: &[f64]) -> Parameters {
     }
 }
 
-/// The response of m ẍ + d ẋ + k x = f0 + r t from x0, v0 (closed form, all damping regimes).
+/// The response of m ẍ + d ẋ + k x = f0 + r t from x0, v0 at time t (closed form, all damping regimes).
 fn single_mode_response(
     m: f64,
     zeta: f64,
     k: f64,
-    f0: f64,
-    r: f64,
-    x0: f64,
-    v0: f64,
+    (f0, r): (f64, f64),
+    (x0, v0): (f64, f64),
     t: f64,
 ) -> f64 {
     let w = (k / m).sqrt();
@@ -80,7 +78,7 @@ fn single_mode_constant_force_matches_closed_form() {
     for n in 1..=500 {
         sim.step(h).unwrap();
         let t = n as f64 * h;
-        let want = single_mode_response(a + added, 0.05, c, f, 0.0, p0, v0, t);
+        let want = single_mode_response(a + added, 0.05, c, (f, 0.0), (p0, v0), t);
         worst = worst.max(relative_error(
             sim.p_derivative(0)[0],
             want,
@@ -109,7 +107,7 @@ fn single_mode_ramp_force_matches_closed_form_in_every_damping_regime() {
         for n in 1..=400 {
             sim.step(h).unwrap();
             let t = n as f64 * h;
-            let want = single_mode_response(a + added, zeta, c, f0, r, p0, v0, t);
+            let want = single_mode_response(a + added, zeta, c, (f0, r), (p0, v0), t);
             let scale = (f0.abs() + r * t) / c + p0.abs();
             worst = worst.max(relative_error(sim.p_derivative(0)[0], want, scale));
             // The force held by the simulator follows the ramp.

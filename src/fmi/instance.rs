@@ -1,0 +1,723 @@
+//! One FMU instance: the state machine of FMI 2.0 co-simulation (§4.2.4), the variables, and the
+//! simulator behind them. Safe Rust; the C boundary is in `exports`.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, mpsc};
+use std::time::Instant;
+
+use crate::bem::{self, Progress, Solver};
+use crate::dynamics::{Parameters, Simulator, State, Structure};
+
+use super::resources::BundledModel;
+use super::types::{Category, Logger, Status};
+use super::variables::{Causality, Layout, Variable};
+
+/// The states of §4.2.4 (plus Fatal, after which nothing is allowed).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl Phase {
+    fn code(self) -> u8 {
+        self as u8
+    }
+
+    fn from_code(code: u8) -> Option<Phase> {
+        [
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::StepComplete,
+            Phase::StepFailed,
+            Phase::StepCanceled,
+            Phase::Terminated,
+            Phase::Error,
+            Phase::Fatal,
+        ]
+        .into_iter()
+        .find(|p| p.code() == code)
+    }
+}
+
+/// Added mass per geometry, shared by every instance of the same FMU in the process (keyed by
+/// guid, which is a digest of the model file): a second instance or an fmi2Reset costs no BEM.
+static STRUCTURES: Mutex<Option<HashMap<String, Arc<Structure>>>> = Mutex::new(None);
+
+/// Panels up to which the dense LU is used; larger meshes use the iterative solver.
+const DENSE_LU_PANELS: usize = 3000;
+
+/// The highest output derivative order fmi2GetRealOutputDerivatives answers
+/// (modelDescription's maxOutputDerivativeOrder).
+pub const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 2;
+
+/// A snapshot for fmi2GetFMUstate: the phase and everything that determines the future.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    phase: Phase,
+    state: State,
+}
+
+pub struct Instance {
+    pub logger: Logger,
+    bundled: BundledModel,
+    layout: Layout,
+    phase: Phase,
+    defaults: Parameters,
+    parameters: Parameters,
+    start_time: f64,
+    force: Vec<f64>,
+    force_rate: Vec<f64>,
+    /// The simulator does not have `force`/`force_rate` yet.
+    inputs_changed: bool,
+    structure: Option<Arc<Structure>>,
+    simulator: Option<Simulator>,
+    /// Parameters were set after the simulator was built.
+    parameters_changed: bool,
+}
+
+impl Instance {
+    pub fn new(logger: Logger, bundled: BundledModel) -> Instance {
+        let m = bundled.model.mode_count();
+        let defaults = Parameters {
+            rho: bundled.model.fluid.density,
+            zeta: vec![0.0; m],
+            p_start: vec![0.0; m],
+            pdot_start: vec![0.0; m],
+        };
+        Instance {
+            logger,
+            layout: Layout::new(m),
+            phase: Phase::Instantiated,
+            parameters: defaults.clone(),
+            defaults,
+            start_time: 0.0,
+            force: vec![0.0; m],
+            force_rate: vec![0.0; m],
+            inputs_changed: false,
+            structure: None,
+            simulator: None,
+            parameters_changed: false,
+            bundled,
+        }
+    }
+
+    /// Marks the instance unusable after a panic was caught at the C boundary.
+    pub fn set_fatal(&mut self) {
+        self.phase = Phase::Fatal;
+    }
+
+    /// Logs `text` as the reason of an fmi2Error and returns fmi2Error.
+    pub fn error(&self, text: &str) -> Status {
+        self.logger.log(Status::Error, Category::Error, text);
+        Status::Error
+    }
+
+    fn progress(&self, text: &str) {
+        self.logger.log(Status::Ok, Category::Progress, text);
+    }
+
+    /// fmi2Error for a call not allowed in the current phase.
+    fn illegal(&self, call: &str) -> Status {
+        self.error(&format!(
+            "{call} is not allowed in state {:?} (FMI 2.0 §4.2.4)",
+            self.phase
+        ))
+    }
+
+    /// Fails unless the phase is one of `allowed`.
+    fn require(&self, call: &str, allowed: &[Phase]) -> Result<(), Status> {
+        if allowed.contains(&self.phase) {
+            Ok(())
+        } else {
+            Err(self.illegal(call))
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start_time: f64) -> Status {
+        if let Err(s) = self.require("fmi2SetupExperiment", &[Phase::Instantiated]) {
+            return s;
+        }
+        if !start_time.is_finite() {
+            return self.error(&format!(
+                "fmi2SetupExperiment: startTime {start_time} is not finite"
+            ));
+        }
+        self.start_time = start_time;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.require("fmi2EnterInitializationMode", &[Phase::Instantiated]) {
+            return s;
+        }
+        let started = Instant::now();
+        let structure = match self.structure() {
+            Ok(s) => s,
+            Err(e) => {
+                self.phase = Phase::Error;
+                return self.error(&format!("fmi2EnterInitializationMode: {e}"));
+            }
+        };
+        self.structure = Some(structure);
+        self.phase = Phase::InitializationMode;
+        if let Err(s) = self.rebuild_simulator() {
+            self.phase = Phase::Error;
+            return s;
+        }
+        self.progress(&format!(
+            "initialization mode entered in {:.3} s",
+            started.elapsed().as_secs_f64()
+        ));
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.require("fmi2ExitInitializationMode", &[Phase::InitializationMode]) {
+            return s;
+        }
+        if let Err(s) = self.refresh() {
+            return s;
+        }
+        self.phase = Phase::StepComplete;
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.require("fmi2Terminate", &[Phase::StepComplete, Phase::StepFailed]) {
+            return s;
+        }
+        self.phase = Phase::Terminated;
+        Status::Ok
+    }
+
+    /// fmi2Reset: back to Instantiated with the default parameters; the added mass stays cached.
+    pub fn reset(&mut self) -> Status {
+        if let Err(s) = self.not_fatal("fmi2Reset") {
+            return s;
+        }
+        let m = self.layout.mode_count();
+        self.phase = Phase::Instantiated;
+        self.parameters = self.defaults.clone();
+        self.start_time = 0.0;
+        self.force = vec![0.0; m];
+        self.force_rate = vec![0.0; m];
+        self.inputs_changed = false;
+        self.simulator = None;
+        self.parameters_changed = false;
+        Status::Ok
+    }
+
+    fn not_fatal(&self, call: &str) -> Result<(), Status> {
+        if self.phase == Phase::Fatal {
+            // Nothing is allowed after fmi2Fatal; say so once more.
+            self.logger.log(
+                Status::Fatal,
+                Category::Error,
+                &format!("{call}: the instance is unusable after an earlier fatal error"),
+            );
+            return Err(Status::Fatal);
+        }
+        Ok(())
+    }
+
+    /// The structure (added mass at the model's density) from the process cache, or by the BEM.
+    fn structure(&self) -> Result<Arc<Structure>, String> {
+        if let Some(s) = &self.structure {
+            return Ok(s.clone());
+        }
+        let guid = self.bundled.guid.clone();
+        let cached = STRUCTURES
+            .lock()
+            .map_err(|_| "the added-mass cache is poisoned".to_string())?
+            .get_or_insert_with(HashMap::new)
+            .get(&guid)
+            .cloned();
+        if let Some(s) = cached {
+            self.progress("generalized added mass taken from this process's cache");
+            return Ok(s);
+        }
+        let model = &self.bundled.model;
+        let solver = if model.mesh.panels.len() <= DENSE_LU_PANELS {
+            Solver::DenseLu
+        } else {
+            Solver::Iterative {
+                relative_tolerance: 1e-10,
+            }
+        };
+        self.progress(&format!(
+            "computing the generalized added mass of {} modes on {} panels ({solver:?})",
+            model.mode_count(),
+            model.mesh.panels.len()
+        ));
+        let started = Instant::now();
+        // The BEM may report from worker threads; only this (the master's) thread calls the
+        // logger, passing the messages on as they arrive.
+        let (sender, receiver) = mpsc::channel::<String>();
+        let progress: Progress = Arc::new(move |text: &str| {
+            // A closed receiver only means nobody listens any more.
+            let _ = sender.send(text.to_string());
+        });
+        let options = bem::Options {
+            solver,
+            progress: Some(progress),
+        };
+        let result = std::thread::scope(|scope| {
+            let worker = scope.spawn(move || Structure::from_model(model, &options));
+            for text in receiver {
+                self.progress(&text);
+            }
+            worker.join()
+        });
+        let structure = match result {
+            Ok(Ok(s)) => Arc::new(s),
+            Ok(Err(e)) => return Err(e.to_string()),
+            Err(_) => return Err("the added-mass computation panicked".to_string()),
+        };
+        self.progress(&format!(
+            "generalized added mass computed in {:.3} s",
+            started.elapsed().as_secs_f64()
+        ));
+        if let Ok(mut cache) = STRUCTURES.lock() {
+            cache
+                .get_or_insert_with(HashMap::new)
+                .insert(guid, structure.clone());
+        }
+        Ok(structure)
+    }
+
+    /// Builds the simulator from the current parameters and inputs (wet analysis, start state).
+    fn rebuild_simulator(&mut self) -> Result<(), Status> {
+        let Some(structure) = self.structure.clone() else {
+            return Err(self.error("internal: no added mass before initialization"));
+        };
+        let started = Instant::now();
+        let mut simulator = Simulator::new(structure, self.parameters.clone(), self.start_time)
+            .map_err(|e| self.error(&format!("cannot start the simulation: {e}")))?;
+        simulator
+            .set_force(&self.force)
+            .and_then(|()| simulator.set_force_rate(&self.force_rate))
+            .map_err(|e| self.error(&e.to_string()))?;
+        self.progress(&format!(
+            "wet modes for rho = {} kg/m3 computed in {:.6} s: {} Hz",
+            self.parameters.rho,
+            started.elapsed().as_secs_f64(),
+            simulator
+                .wet_frequencies_hz()
+                .iter()
+                .map(|f| format!("{f:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        self.simulator = Some(simulator);
+        self.parameters_changed = false;
+        self.inputs_changed = false;
+        Ok(())
+    }
+
+    /// Brings the simulator up to date with parameters and inputs set since it was built.
+    fn refresh(&mut self) -> Result<(), Status> {
+        if self.parameters_changed || self.simulator.is_none() {
+            return self.rebuild_simulator();
+        }
+        if self.inputs_changed {
+            let simulator = self.simulator.as_mut().expect("checked above");
+            let result = simulator
+                .set_force(&self.force)
+                .and_then(|()| simulator.set_force_rate(&self.force_rate));
+            result.map_err(|e| self.error(&e.to_string()))?;
+            self.inputs_changed = false;
+        }
+        Ok(())
+    }
+
+    fn variable(&self, call: &str, vr: u32) -> Result<Variable, Status> {
+        self.layout.variable(vr).ok_or_else(|| {
+            self.error(&format!(
+                "{call}: unknown value reference {vr} (this FMU has Real variables 0..{})",
+                self.layout.len() - 1
+            ))
+        })
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        if let Err(s) = self.not_fatal("fmi2GetReal") {
+            return s;
+        }
+        let computed_available = self.phase != Phase::Instantiated;
+        if computed_available && let Err(s) = self.refresh() {
+            return s;
+        }
+        // p, ṗ, p̈ are computed at most once per call, and only if asked for.
+        let mut motion: [Option<Vec<f64>>; 3] = [None, None, None];
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let variable = match self.variable("fmi2GetReal", vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            let known = match variable {
+                Variable::Force(i) => Some(self.force[i]),
+                Variable::Rho => Some(self.parameters.rho),
+                Variable::Zeta(i) => Some(self.parameters.zeta[i]),
+                Variable::PStart(i) => Some(self.parameters.p_start[i]),
+                Variable::PdotStart(i) => Some(self.parameters.pdot_start[i]),
+                _ => None,
+            };
+            *value = match (known, &self.simulator) {
+                (Some(v), _) => v,
+                (None, Some(sim)) if computed_available => match variable {
+                    Variable::P(i) => motion[0].get_or_insert_with(|| sim.p_derivative(0))[i],
+                    Variable::Pdot(i) => motion[1].get_or_insert_with(|| sim.p_derivative(1))[i],
+                    Variable::Pddot(i) => motion[2].get_or_insert_with(|| sim.p_derivative(2))[i],
+                    Variable::DryFrequency(i) => self
+                        .structure
+                        .as_ref()
+                        .map_or(f64::NAN, |s| s.dry_frequencies_hz()[i]),
+                    Variable::WetFrequency(j) => sim.wet_frequencies_hz()[j],
+                    Variable::AddedMass(i, j) => sim.added_mass()[(i, j)],
+                    _ => unreachable!("the settable variables are answered above"),
+                },
+                _ => {
+                    return self.error(&format!(
+                        "fmi2GetReal: {} is computed in fmi2EnterInitializationMode and not \
+                         available in state {:?}",
+                        variable.name(),
+                        self.phase
+                    ));
+                }
+            };
+        }
+        Status::Ok
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        if let Err(s) = self.not_fatal("fmi2SetReal") {
+            return s;
+        }
+        let parameters_settable =
+            matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
+        // Inputs: §4.2.4 allows them in initialization mode and stepComplete; setting them in
+        // Instantiated is a harmless deviation some checkers make, accepted.
+        let inputs_settable = parameters_settable || self.phase == Phase::StepComplete;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let variable = match self.variable("fmi2SetReal", vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if !value.is_finite() {
+                return self.error(&format!(
+                    "fmi2SetReal: {} = {value} rejected (not a finite number)",
+                    variable.name()
+                ));
+            }
+            let causality = variable.causality();
+            match causality {
+                Causality::Output | Causality::CalculatedParameter => {
+                    return self.error(&format!(
+                        "fmi2SetReal: {} is a{} {} and cannot be set",
+                        variable.name(),
+                        if causality == Causality::Output {
+                            "n"
+                        } else {
+                            ""
+                        },
+                        causality.as_str()
+                    ));
+                }
+                Causality::Input if !inputs_settable => {
+                    return self.illegal(&format!("fmi2SetReal of input {}", variable.name()));
+                }
+                Causality::Parameter if !parameters_settable => {
+                    return self.error(&format!(
+                        "fmi2SetReal: {} is a fixed parameter; it can only be set before \
+                         fmi2ExitInitializationMode (state is {:?})",
+                        variable.name(),
+                        self.phase
+                    ));
+                }
+                _ => {}
+            }
+            match variable {
+                Variable::Force(i) => {
+                    self.force[i] = value;
+                    self.inputs_changed = true;
+                }
+                Variable::Rho if value <= 0.0 => {
+                    return self
+                        .error(&format!("fmi2SetReal: rho = {value} kg/m3 is not positive"));
+                }
+                Variable::Zeta(j) if value < 0.0 => {
+                    return self.error(&format!(
+                        "fmi2SetReal: zeta[{}] = {value} is negative",
+                        j + 1
+                    ));
+                }
+                Variable::Rho => self.set_parameter(|p| p.rho = value),
+                Variable::Zeta(j) => self.set_parameter(|p| p.zeta[j] = value),
+                Variable::PStart(i) => self.set_parameter(|p| p.p_start[i] = value),
+                Variable::PdotStart(i) => self.set_parameter(|p| p.pdot_start[i] = value),
+                _ => unreachable!("outputs and calculated parameters are rejected above"),
+            }
+        }
+        Status::Ok
+    }
+
+    fn set_parameter(&mut self, set: impl FnOnce(&mut Parameters)) {
+        set(&mut self.parameters);
+        self.parameters_changed = true;
+    }
+
+    pub fn set_real_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Status {
+        const CALL: &str = "fmi2SetRealInputDerivatives";
+        if let Err(s) = self.require(
+            CALL,
+            &[
+                Phase::Instantiated,
+                Phase::InitializationMode,
+                Phase::StepComplete,
+            ],
+        ) {
+            return s;
+        }
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let variable = match self.variable(CALL, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            let Variable::Force(i) = variable else {
+                return self.error(&format!("{CALL}: {} is not an input", variable.name()));
+            };
+            if order != 1 {
+                return self.error(&format!(
+                    "{CALL}: derivative order {order} of {} is not supported (the force is \
+                     interpolated linearly: order 1 only)",
+                    variable.name()
+                ));
+            }
+            if !value.is_finite() {
+                return self.error(&format!(
+                    "{CALL}: d{}/dt = {value} rejected (not a finite number)",
+                    variable.name()
+                ));
+            }
+            self.force_rate[i] = value;
+            self.inputs_changed = true;
+        }
+        Status::Ok
+    }
+
+    pub fn get_real_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Status {
+        const CALL: &str = "fmi2GetRealOutputDerivatives";
+        if let Err(s) = self.require(
+            CALL,
+            &[
+                Phase::InitializationMode,
+                Phase::StepComplete,
+                Phase::Terminated,
+            ],
+        ) {
+            return s;
+        }
+        if let Err(s) = self.refresh() {
+            return s;
+        }
+        let Some(sim) = &self.simulator else {
+            return self.error(&format!("{CALL}: the simulation has not started"));
+        };
+        for ((&vr, &order), value) in vrs.iter().zip(orders).zip(values.iter_mut()) {
+            let variable = match self.variable(CALL, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            let base = match variable {
+                Variable::P(_) => 0,
+                Variable::Pdot(_) => 1,
+                Variable::Pddot(_) => 2,
+                other => {
+                    return self.error(&format!("{CALL}: {} is not an output", other.name()));
+                }
+            };
+            let Some(k) = usize::try_from(order)
+                .ok()
+                .filter(|&k| (1..=MAX_OUTPUT_DERIVATIVE_ORDER as usize).contains(&k))
+            else {
+                return self.error(&format!(
+                    "{CALL}: order {order} of {} is outside 1..={MAX_OUTPUT_DERIVATIVE_ORDER}",
+                    variable.name()
+                ));
+            };
+            let (Variable::P(i) | Variable::Pdot(i) | Variable::Pddot(i)) = variable else {
+                unreachable!("outputs only, checked above");
+            };
+            *value = sim.p_derivative(base + k)[i];
+        }
+        Status::Ok
+    }
+
+    pub fn do_step(&mut self, communication_point: f64, step_size: f64) -> Status {
+        if let Err(s) = self.require("fmi2DoStep", &[Phase::StepComplete]) {
+            return s;
+        }
+        if !(step_size.is_finite() && step_size > 0.0) {
+            return self.error(&format!(
+                "fmi2DoStep: communicationStepSize {step_size} is not positive"
+            ));
+        }
+        if !communication_point.is_finite() {
+            return self.error(&format!(
+                "fmi2DoStep: currentCommunicationPoint {communication_point} is not finite"
+            ));
+        }
+        if let Err(s) = self.refresh() {
+            return s;
+        }
+        let simulator = self
+            .simulator
+            .as_mut()
+            .expect("refresh built the simulator");
+        // The time is taken from the master's communication point, which may differ from the
+        // FMU's clock by rounding (fmpy sums float steps, libcosim counts nanoseconds); a real
+        // jump means the master skipped or repeated an interval without fmi2SetFMUstate.
+        let drift = (communication_point - simulator.time()).abs();
+        if drift > 1e-9 * (communication_point.abs() + step_size) {
+            let time = simulator.time();
+            return self.error(&format!(
+                "fmi2DoStep: currentCommunicationPoint {communication_point} s is not the FMU's \
+                 time {time} s (restore an FMU state to go back)"
+            ));
+        }
+        let result = simulator
+            .set_time(communication_point)
+            .and_then(|()| simulator.step(step_size));
+        if let Err(e) = result {
+            return self.error(&format!("fmi2DoStep: {e}"));
+        }
+        // The inputs held after the step are the extrapolated ones.
+        self.force.copy_from_slice(simulator.force());
+        Status::Ok
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&self) -> f64 {
+        self.simulator
+            .as_ref()
+            .map_or(self.start_time, Simulator::time)
+    }
+
+    pub fn snapshot(&mut self) -> Result<Snapshot, Status> {
+        self.not_fatal("fmi2GetFMUstate")?;
+        if self.simulator.is_some() {
+            self.refresh()?;
+        }
+        let state = match &self.simulator {
+            Some(sim) => sim.state(),
+            None => State {
+                parameters: self.parameters.clone(),
+                time: self.start_time,
+                motion: None,
+                force: self.force.clone(),
+                force_rate: self.force_rate.clone(),
+            },
+        };
+        Ok(Snapshot {
+            phase: self.phase,
+            state,
+        })
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot) -> Status {
+        if let Err(s) = self.not_fatal("fmi2SetFMUstate") {
+            return s;
+        }
+        let state = &snapshot.state;
+        if state.force.len() != self.layout.mode_count() {
+            return self.error(&format!(
+                "fmi2SetFMUstate: the state has {} modes, this FMU {}",
+                state.force.len(),
+                self.layout.mode_count()
+            ));
+        }
+        match &state.motion {
+            None => {
+                self.simulator = None;
+                self.start_time = state.time;
+            }
+            Some(_) => {
+                let structure = match self.structure() {
+                    Ok(s) => s,
+                    Err(e) => return self.error(&format!("fmi2SetFMUstate: {e}")),
+                };
+                self.structure = Some(structure.clone());
+                let reuse = self
+                    .simulator
+                    .take()
+                    .filter(|s| s.parameters() == &state.parameters);
+                let simulator = match reuse {
+                    Some(s) => Ok(s),
+                    None => Simulator::new(structure, state.parameters.clone(), state.time),
+                };
+                let result = simulator.and_then(|mut s| s.set_state(state).map(|()| s));
+                match result {
+                    Ok(s) => self.simulator = Some(s),
+                    Err(e) => return self.error(&format!("fmi2SetFMUstate: {e}")),
+                }
+            }
+        }
+        self.parameters = state.parameters.clone();
+        self.force.clone_from(&state.force);
+        self.force_rate.clone_from(&state.force_rate);
+        self.inputs_changed = false;
+        self.parameters_changed = false;
+        self.phase = snapshot.phase;
+        Status::Ok
+    }
+
+    /// The serialized form of a snapshot: the simulator state (versioned, with this FMU's guid),
+    /// then the phase.
+    pub fn serialize(&self, snapshot: &Snapshot) -> Vec<u8> {
+        let mut bytes = snapshot.state.to_bytes(&self.bundled.guid);
+        bytes.push(snapshot.phase.code());
+        bytes
+    }
+
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Status> {
+        let fail = |e: String| self.error(&format!("fmi2DeSerializeFMUstate: {e}"));
+        let (state, rest) =
+            State::from_bytes(bytes, &self.bundled.guid).map_err(|e| fail(e.to_string()))?;
+        let phase = match rest {
+            [code] => Phase::from_code(*code)
+                .filter(|&p| p != Phase::Fatal)
+                .ok_or_else(|| fail(format!("corrupt state (phase {code})")))?,
+            _ => {
+                return Err(fail(format!(
+                    "corrupt state ({} trailing bytes)",
+                    rest.len()
+                )));
+            }
+        };
+        if state.force.len() != self.layout.mode_count() {
+            return Err(fail(format!(
+                "the state has {} modes, this FMU {}",
+                state.force.len(),
+                self.layout.mode_count()
+            )));
+        }
+        Ok(Snapshot { phase, state })
+    }
+}

@@ -1,0 +1,132 @@
+//! The FMU's resources: locating the `resources/` folder from the URI the master passes, reading
+//! the bundled model, and the guid that ties the model to its modelDescription.xml.
+
+use std::path::PathBuf;
+
+use sha2::{Digest, Sha256};
+
+use crate::model::Model;
+
+/// Name of the model file in the FMU's `resources/` folder.
+pub const MODEL_FILE: &str = "model.json";
+
+/// The FMU guid of a bundled model file: the SHA-256 of the wetmodes version and the file's
+/// bytes, its first 16 bytes written as `{8-4-4-4-12}` hex digits. The shared library is generic,
+/// so fmi2Instantiate recomputes this from the bundled file and compares it with the master's.
+pub fn guid(model_bytes: &[u8]) -> String {
+    let mut hasher = Sha256::new();
+    hasher.update(b"wetmodes ");
+    hasher.update(env!("CARGO_PKG_VERSION").as_bytes());
+    hasher.update(b"\n");
+    hasher.update(model_bytes);
+    let digest = hasher.finalize();
+    let hex: String = digest[..16].iter().map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
+}
+
+/// The folder named by `fmuResourceLocation`, or `None` when the master passes none (NULL or "").
+///
+/// Accepted (RFC 3986 `file` URIs as importers really send them, percent-decoded, with or without
+/// a trailing slash): `file:///abs/path`, `file:////abs/path` (four slashes), `file:/abs/path`,
+/// `file://localhost/abs/path`, `file://host/path` (read as `/host/path`, the usual result of an
+/// importer that forgot a slash), the Windows forms `file:/C:/x` and `file:///C:/x`, and a plain
+/// absolute path without scheme. Other schemes (http, ftp, fmi2) are rejected.
+pub fn resource_folder(location: &str) -> Result<Option<PathBuf>, String> {
+    if location.is_empty() {
+        return Ok(None);
+    }
+    if location.starts_with('/') {
+        return Ok(Some(PathBuf::from(percent_decode(location)?)));
+    }
+    let Some((scheme, rest)) = location.split_once(':') else {
+        return Err(format!(
+            "fmuResourceLocation \"{location}\" is neither a file URI nor an absolute path"
+        ));
+    };
+    if !scheme.eq_ignore_ascii_case("file") {
+        return Err(format!(
+            "fmuResourceLocation \"{location}\": scheme \"{scheme}\" is not supported (only file)"
+        ));
+    }
+    let path = if let Some(after) = rest.strip_prefix("//") {
+        // An authority follows: empty (file:///p, file:////p) or a host (file://host/p).
+        match after.find('/') {
+            Some(0) => after.trim_start_matches('/'),
+            Some(slash) => {
+                let host = &after[..slash];
+                if host.eq_ignore_ascii_case("localhost") {
+                    after[slash..].trim_start_matches('/')
+                } else {
+                    after
+                }
+            }
+            None => after,
+        }
+    } else {
+        rest.trim_start_matches('/')
+    };
+    let decoded = percent_decode(path)?;
+    // A Windows drive letter ("C:/x") stays as it is; everything else is an absolute POSIX path.
+    let bytes = decoded.as_bytes();
+    let is_drive = bytes.len() >= 2 && bytes[0].is_ascii_alphabetic() && bytes[1] == b':';
+    if is_drive {
+        Ok(Some(PathBuf::from(decoded)))
+    } else {
+        Ok(Some(PathBuf::from(format!("/{decoded}"))))
+    }
+}
+
+/// Decodes %XX escapes (the result must be UTF-8).
+fn percent_decode(text: &str) -> Result<String, String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = bytes
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("bad percent escape at byte {i} of \"{text}\""))?;
+            out.push(hex);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| format!("\"{text}\" does not decode to UTF-8"))
+}
+
+/// A bundled model, read and validated, with its guid.
+#[derive(Clone, Debug)]
+pub struct BundledModel {
+    pub model: Model,
+    pub guid: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+}
+
+/// Reads and validates `model.json` from the resource folder named by `location`.
+pub fn load_model(location: &str) -> Result<BundledModel, String> {
+    let folder = resource_folder(location)?.ok_or_else(|| {
+        "no fmuResourceLocation given: this FMU needs its resources/model.json".to_string()
+    })?;
+    let path = folder.join(MODEL_FILE);
+    let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text =
+        std::str::from_utf8(&bytes).map_err(|_| format!("{}: not UTF-8 text", path.display()))?;
+    let model = Model::from_json(text, &path.display().to_string()).map_err(|e| e.to_string())?;
+    Ok(BundledModel {
+        model,
+        guid: guid(&bytes),
+        path,
+    })
+}
