@@ -1,0 +1,149 @@
+//! Benchmark of the FMU's C interface, in-process (not a test: it measures, it does not assert).
+//!
+//! 1. The cost of one fmi2DoStep (fixed step, constant force) for M = 12 and M = 24 modes, and
+//!    with the force and its derivative set before every step (a coupled co-simulation).
+//! 2. The time from fmi2Instantiate to the end of fmi2ExitInitializationMode (BEM + wet modes)
+//!    for the floating hemisphere and, if `WETMODES_BENCH_MODEL` names a model file (the
+//!    bundled container ship, see build/package-example.sh), for that model.
+//!
+//! Run: `cargo bench --bench dostep`.
+
+use std::ffi::{CString, c_void};
+use std::path::{Path, PathBuf};
+use std::ptr::null_mut;
+use std::time::Instant;
+
+use wetmodes::example::bodies::floating_hemisphere_model;
+use wetmodes::fmi::resources::guid;
+use wetmodes::fmi::types::{CallbackFunctions, Status};
+use wetmodes::fmi::variables::{Layout, Variable};
+use wetmodes::fmi::*;
+
+/// Writes `bytes` as resources/model.json under a fresh temporary folder; returns the URI.
+fn resources(tag: &str, bytes: &[u8]) -> (PathBuf, String) {
+    let dir = std::env::temp_dir().join(format!("wetmodes-bench-{tag}-{}", std::process::id()));
+    let res = dir.join("resources");
+    std::fs::create_dir_all(&res).expect("temporary folder");
+    std::fs::write(res.join("model.json"), bytes).expect("model file");
+    (dir, format!("file://{}", res.display()))
+}
+
+/// Instantiates and initializes; returns the instance and the seconds it took.
+fn start(bytes: &[u8], uri: &str) -> (Component, f64) {
+    let name = CString::new("bench").unwrap();
+    let g = CString::new(guid(bytes)).unwrap();
+    let u = CString::new(uri).unwrap();
+    let callbacks = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut::<c_void>(),
+    };
+    let t0 = Instant::now();
+    // SAFETY: valid C strings and callbacks; the instance is used by this thread only.
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), 1, g.as_ptr(), u.as_ptr(), &callbacks, 0, 0);
+        assert!(!c.is_null(), "instantiation failed");
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
+        assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
+        (c, t0.elapsed().as_secs_f64())
+    }
+}
+
+/// Mesh divisions of the hemisphere: 3·n² panels.
+const DIVISIONS: usize = 8;
+
+fn hemisphere(modes: usize) -> Vec<u8> {
+    // Radial modes P1, P3, …; a large generalized mass keeps a + A well conditioned even where
+    // the coarse mesh resolves the high-order shapes poorly.
+    let spec: Vec<(usize, f64, f64)> = (0..modes)
+        .map(|r| (2 * r + 1, 0.5 + 0.25 * r as f64, 1.0e7))
+        .collect();
+    floating_hemisphere_model(5.0, DIVISIONS, &spec)
+        .expect("valid hemisphere")
+        .to_json()
+        .into_bytes()
+}
+
+fn bench_dostep(modes: usize) {
+    let bytes = hemisphere(modes);
+    let (dir, uri) = resources(&format!("m{modes}"), &bytes);
+    let (c, init) = start(&bytes, &uri);
+    let layout = Layout::new(modes);
+    let forces: Vec<u32> = (0..modes)
+        .map(|i| layout.value_reference(Variable::Force(i)))
+        .collect();
+    let values: Vec<f64> = (0..modes).map(|i| 1.0e3 * (i as f64 + 1.0)).collect();
+    let orders = vec![1; modes];
+    let h = 0.01;
+    let n = 200_000;
+    // SAFETY: c is live; arrays have `modes` elements.
+    unsafe {
+        assert_eq!(
+            fmi2SetReal(c, forces.as_ptr(), modes, values.as_ptr()),
+            Status::Ok
+        );
+        // Warm-up: propagators for h computed and cached.
+        assert_eq!(fmi2DoStep(c, 0.0, h, 1), Status::Ok);
+        let t0 = Instant::now();
+        for k in 1..=n {
+            fmi2DoStep(c, k as f64 * h, h, 1);
+        }
+        let fixed = t0.elapsed().as_secs_f64() / n as f64;
+        let t0 = Instant::now();
+        let base = (n + 1) as f64 * h;
+        for k in 0..n {
+            fmi2SetReal(c, forces.as_ptr(), modes, values.as_ptr());
+            fmi2SetRealInputDerivatives(
+                c,
+                forces.as_ptr(),
+                modes,
+                orders.as_ptr(),
+                values.as_ptr(),
+            );
+            fmi2DoStep(c, base + k as f64 * h, h, 1);
+        }
+        let coupled = t0.elapsed().as_secs_f64() / n as f64;
+        println!(
+            "M = {modes:2}: fmi2DoStep {:.0} ns (fixed step, inputs unchanged); \
+             SetReal + SetRealInputDerivatives + DoStep {:.0} ns; \
+             Instantiate..ExitInitializationMode {init:.3} s ({} panels)",
+            fixed * 1e9,
+            coupled * 1e9,
+            3 * DIVISIONS * DIVISIONS
+        );
+        fmi2FreeInstance(c);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn bench_initialization(path: &Path) {
+    let bytes = std::fs::read(path).expect("WETMODES_BENCH_MODEL is readable");
+    let (dir, uri) = resources("model", &bytes);
+    let (c, seconds) = start(&bytes, &uri);
+    println!(
+        "{}: Instantiate..ExitInitializationMode {seconds:.3} s (first instance in the process)",
+        path.display()
+    );
+    // SAFETY: c is live and freed once.
+    unsafe { fmi2FreeInstance(c) };
+    let (c, seconds) = start(&bytes, &uri);
+    println!(
+        "{}: Instantiate..ExitInitializationMode {seconds:.3} s (second instance, added mass cached)",
+        path.display()
+    );
+    // SAFETY: c is live and freed once.
+    unsafe { fmi2FreeInstance(c) };
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn main() {
+    for modes in [12, 24] {
+        bench_dostep(modes);
+    }
+    if let Some(path) = std::env::var_os("WETMODES_BENCH_MODEL") {
+        bench_initialization(Path::new(&path));
+    }
+}
