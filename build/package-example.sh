@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Builds the release FMU library and CLI, generates the bundled container ship (paper-size mesh,
+# both loading conditions) and packages each as an FMI 2.0 co-simulation FMU in out/ (or $OUT).
+# With --update-model-description it also refreshes the checked-in modelDescription/*.xml
+# (tests/packaging_example.rs proves they are up to date).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+update=false
+if [[ ${1:-} == --update-model-description ]]; then
+    update=true
+fi
+
+cargo build --release --lib --bin wetmodes
+wetmodes=target/release/wetmodes
+out=${OUT:-out}
+mkdir -p "$out"
+for condition in full-load ballast; do
+    id=container_ship_${condition//-/_}
+    "$wetmodes" example container-ship --condition "$condition" --mesh paper -o "$out/$id.json"
+    "$wetmodes" fmu "$out/$id.json" -o "$out/$id.fmu" --model-identifier "$id" \
+        --library target/release/libwetmodes.so
+    if $update; then
+        unzip -p "$out/$id.fmu" modelDescription.xml > "modelDescription/$id.xml"
+    fi
+done
+ls -l "$out"/*.fmu
