@@ -196,6 +196,8 @@ struct WetModes {
     zeta: Vec<f64>,
     /// Φ: column j is wet mode j in dry principal coordinates (p = Φ q).
     shapes: DMatrix<f64>,
+    /// Φᵀ, stored for the force projection g = Φᵀ f.
+    shapes_transposed: DMatrix<f64>,
     /// Φᵀ(a+A): the map from p to q.
     projection: DMatrix<f64>,
     /// a + A in kg·m².
@@ -227,6 +229,7 @@ impl WetModes {
             frequencies_hz: analysis.frequencies_hz,
             omega,
             zeta: parameters.zeta.clone(),
+            shapes_transposed: analysis.modes.transpose(),
             shapes: analysis.modes,
             projection,
             total_mass,
@@ -525,7 +528,7 @@ impl Simulator {
     pub fn set_force(&mut self, force: &[f64]) -> Result<(), DynamicsError> {
         self.check_vector("f", force)?;
         self.force.copy_from_slice(force);
-        self.modal_force = self.project_force(force);
+        Self::project(&self.wet.shapes_transposed, force, &mut self.modal_force);
         Ok(())
     }
 
@@ -533,7 +536,11 @@ impl Simulator {
     pub fn set_force_rate(&mut self, force_rate: &[f64]) -> Result<(), DynamicsError> {
         self.check_vector("df/dt", force_rate)?;
         self.force_rate.copy_from_slice(force_rate);
-        self.modal_force_rate = self.project_force(force_rate);
+        Self::project(
+            &self.wet.shapes_transposed,
+            force_rate,
+            &mut self.modal_force_rate,
+        );
         Ok(())
     }
 
@@ -555,10 +562,16 @@ impl Simulator {
         Ok(())
     }
 
-    fn project_force(&self, force: &[f64]) -> Vec<f64> {
-        (self.wet.shapes.transpose() * DVector::from_column_slice(force))
-            .as_slice()
-            .to_vec()
+    /// g = Φᵀ f into `out` without allocating, from `transposed` = Φᵀ: g += f_i · (column i of
+    /// Φᵀ), contiguous and free of a serial reduction, so it vectorizes.
+    fn project(transposed: &DMatrix<f64>, force: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        let columns = transposed.as_slice().chunks_exact(transposed.nrows());
+        for (column, &f) in columns.zip(force) {
+            for (g, a) in out.iter_mut().zip(column) {
+                *g += a * f;
+            }
+        }
     }
 
     /// Moves the clock to `time` (s) without changing the motion: a master's communication
@@ -598,7 +611,11 @@ impl Simulator {
             }
             // Projected afresh rather than advanced, so that the modal force is a function of
             // the state alone and a restored state continues bit for bit.
-            self.modal_force = self.project_force(&self.force);
+            Self::project(
+                &self.wet.shapes_transposed,
+                &self.force,
+                &mut self.modal_force,
+            );
         }
         self.time += h;
         Ok(())

@@ -666,3 +666,16 @@ fn float_noise_in_the_step_size_changes_nothing_beyond_rounding() {
         assert!((a - b).abs() < 1e-12 * scale, "{a} vs {b}");
     }
 }
+
+#[test]
+fn value_references_and_variables_correspond_one_to_one() {
+    for m in [1, 2, 5, 12] {
+        let layout = Layout::new(m);
+        let all: Vec<Variable> = layout.variables().collect();
+        assert_eq!(all.len(), layout.len());
+        for (k, v) in all.iter().enumerate() {
+            assert_eq!(layout.value_reference(*v), k as u32, "{v:?}");
+        }
+        assert_eq!(layout.variable(layout.len() as u32), None);
+    }
+}

@@ -91,36 +91,31 @@ impl Layout {
     /// The variable with value reference `vr`, if there is one.
     pub fn variable(&self, vr: u32) -> Option<Variable> {
         let m = self.modes;
-        let mut k = usize::try_from(vr).ok()?;
-        let blocks: [fn(usize) -> Variable; 4] = [
-            Variable::Force,
-            Variable::P,
-            Variable::Pdot,
-            Variable::Pddot,
-        ];
-        for block in blocks {
-            if k < m {
-                return Some(block(k));
-            }
-            k -= m;
+        let k = usize::try_from(vr).ok()?;
+        if k < 4 * m {
+            let i = k % m;
+            return Some(match k / m {
+                0 => Variable::Force(i),
+                1 => Variable::P(i),
+                2 => Variable::Pdot(i),
+                _ => Variable::Pddot(i),
+            });
         }
-        if k == 0 {
+        if k == 4 * m {
             return Some(Variable::Rho);
         }
-        k -= 1;
-        let blocks: [fn(usize) -> Variable; 5] = [
-            Variable::Zeta,
-            Variable::PStart,
-            Variable::PdotStart,
-            Variable::DryFrequency,
-            Variable::WetFrequency,
-        ];
-        for block in blocks {
-            if k < m {
-                return Some(block(k));
-            }
-            k -= m;
+        let k = k - 4 * m - 1;
+        if k < 5 * m {
+            let i = k % m;
+            return Some(match k / m {
+                0 => Variable::Zeta(i),
+                1 => Variable::PStart(i),
+                2 => Variable::PdotStart(i),
+                3 => Variable::DryFrequency(i),
+                _ => Variable::WetFrequency(i),
+            });
         }
+        let k = k - 5 * m;
         (k < m * m).then(|| Variable::AddedMass(k / m, k % m))
     }
 
