@@ -1,0 +1,354 @@
+//! Assembly of the collocation system at the mesh nodes (the paper's eq. 12).
+//!
+//! With n the normal out of the body into the fluid and q = ∂φ/∂n, Green's identity over the
+//! fluid (whose outward normal on S is −n) gives at a node ξ of S
+//!
+//!   c(ξ) φ(ξ) − ∫_S φ ∂G/∂n_x dS + ... = −∫_S G q dS,  i.e.  c φ_i − Σ_j H_ij φ_j = b_i,
+//!
+//! H_ij = ∫_S N_j ∂G(x, ξ_i)/∂n_x dS, b_i = −Σ_e ∫_e G(x, ξ_i) (Σ_j N_j u_j)·n_e dS, where c(ξ)
+//! is the fraction of a small sphere about ξ that lies in the fluid (½ on smooth surface, ¾ at a
+//! convex right-angled edge, ⅞ at a convex corner). Check: a sphere heaving with unit speed has
+//! φ = −R³ cos θ/(2r²), q = cos θ = n_z on r = R.
+//!
+//! The free term and the singular part of the diagonal come from the constant-potential identity
+//! on the closed surface S ∪ S̄ (the body and its images, all with the plus sign, free-space
+//! kernel): ∫_{S∪S̄} ∂G0(x, ξ)/∂n_x dS = −(1 − c(ξ)), so c_i = 1 + Σ_j H⁺_ij with H⁺ the
+//! double-layer coefficients of all image terms taken with σ = +1. The diagonal of the system
+//! c_i − H_ii = 1 + Σ_j H⁺_ij − H_ii then never needs the singular self-term on its own (it
+//! cancels).
+//!
+//! Every row is divided by its diagonal (a Jacobi scaling that leaves the solution unchanged and
+//! clusters the spectrum for the iterative solver).
+
+use rayon::prelude::*;
+
+use crate::model::{DryMode, Mesh};
+
+use super::BemError;
+use super::element::{Element, Sample, distance, dot};
+use super::kernel::{INV_4PI, Image};
+use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
+
+/// Elements farther than this many element sizes from the source point use the one-point rule.
+const POINT_RATIO: f64 = f64::INFINITY;
+/// Elements between [`FAR_RATIO`] and [`POINT_RATIO`] sizes away use the 2 × 2 rule.
+const FAR_RATIO: f64 = 4.0;
+/// Elements between [`NEAR_RATIO`] and [`FAR_RATIO`] sizes away use the 4 × 4 rule; nearer ones
+/// are subdivided (in the parameter square) until every piece is that far.
+const NEAR_RATIO: f64 = 2.0;
+/// Subdivision levels at most (a piece is then 1/256 of the element).
+const MAX_DEPTH: usize = 8;
+/// Rows assembled together in one sweep over the elements.
+const ROW_BLOCK: usize = 32;
+/// Gauss points per direction of each Duffy triangle for the element that holds the node.
+const DUFFY_ORDER: usize = 8;
+
+/// Quadrature samples of (part of) an element with the normal velocity of every mode at each:
+/// `q[p·M + r]` = (Σ_b N_b u_rb)·n dS at sample p (the Neumann datum times the weight, m³).
+struct Samples {
+    points: Vec<Sample>,
+    q: Vec<f64>,
+}
+
+impl Samples {
+    fn new(e: &Element, points: Vec<Sample>, modes: &[DryMode]) -> Samples {
+        let mut q = Vec::with_capacity(points.len() * modes.len());
+        for smp in &points {
+            for mode in modes {
+                let mut u = [0.0; 3];
+                for b in 0..4 {
+                    let ub = mode.shape[e.nodes[b]];
+                    for k in 0..3 {
+                        u[k] += smp.shape[b] * ub[k];
+                    }
+                }
+                q.push(dot(u, smp.normal));
+            }
+        }
+        Samples { points, q }
+    }
+}
+
+/// The quadrature rules and the precomputed samples of every element, for a set of modes.
+pub(crate) struct Discretization<'a> {
+    modes: &'a [DryMode],
+    elements: Vec<Element>,
+    point: Vec<Samples>,
+    far: Vec<Samples>,
+    near: Vec<Samples>,
+    near_rule: Vec<Point>,
+    duffy: [Vec<Point>; 4],
+    /// The elements that hold each node, with the corner the node is at.
+    node_elements: Vec<Vec<(usize, usize)>>,
+}
+
+impl<'a> Discretization<'a> {
+    pub fn new(mesh: &Mesh, modes: &'a [DryMode]) -> Discretization<'a> {
+        let elements: Vec<Element> = (0..mesh.panels.len())
+            .map(|p| Element::new(mesh, p))
+            .collect();
+        let point_rule = gauss_square(1);
+        let far_rule = gauss_square(2);
+        let near_rule = gauss_square(4);
+        let precompute = |rule: &[Point]| -> Vec<Samples> {
+            elements
+                .iter()
+                .map(|e| Samples::new(e, e.samples(rule, 0.0, 0.0, 1.0), modes))
+                .collect()
+        };
+        let point = precompute(&point_rule);
+        let far = precompute(&far_rule);
+        let near = precompute(&near_rule);
+        let corner_rule = duffy_corner(DUFFY_ORDER);
+        let duffy = [0, 1, 2, 3].map(|c| duffy_at(c, &corner_rule));
+        let mut node_elements = vec![Vec::new(); mesh.nodes.len()];
+        for (index, e) in elements.iter().enumerate() {
+            for corner in 0..4 {
+                // A triangle's node 3 appears twice; list it once, at corner 2.
+                if corner == 3 && e.is_triangle() {
+                    continue;
+                }
+                node_elements[e.nodes[corner]].push((index, corner));
+            }
+        }
+        Discretization {
+            modes,
+            elements,
+            point,
+            far,
+            near,
+            near_rule,
+            duffy,
+            node_elements,
+        }
+    }
+}
+
+/// The assembled, row-scaled system for the unknown (non-waterline) nodes.
+pub(crate) struct System {
+    /// n × n, row-major: row i is the equation collocated at unknown i.
+    pub matrix: Vec<f64>,
+    /// n × M, row-major: one right-hand side per mode.
+    pub rhs: Vec<f64>,
+    /// The free term c(ξ_i) of every unknown's node.
+    pub free_terms: Vec<f64>,
+}
+
+/// The integrals of one collocation row, accumulated element by element.
+struct Row<'r> {
+    /// Σ σ ∫ N_j ∂G0/∂n dS per mesh node j.
+    double_layer: &'r mut [f64],
+    /// Σ ∫ ∂G0/∂n dS with every σ = +1 (the closed-surface identity; Σ_a N_a = 1).
+    closed: f64,
+    /// b_r = −Σ σ ∫ G0 q_r dS per mode.
+    rhs: &'r mut [f64],
+}
+
+impl Row<'_> {
+    fn add(&mut self, nodes: [usize; 4], samples: &Samples, y: [f64; 3], sign: f64) {
+        let m = self.rhs.len();
+        let mut double_layer = [0.0; 4];
+        for (p, smp) in samples.points.iter().enumerate() {
+            let d = [smp.x[0] - y[0], smp.x[1] - y[1], smp.x[2] - y[2]];
+            let inv_r = 1.0 / dot(d, d).sqrt();
+            let g = INV_4PI * inv_r;
+            let dg = -g * inv_r * inv_r * dot(d, smp.normal);
+            self.closed += dg;
+            for (h, n) in double_layer.iter_mut().zip(smp.shape) {
+                *h += n * dg;
+            }
+            let sg = sign * g;
+            for (b, q) in self.rhs.iter_mut().zip(&samples.q[p * m..(p + 1) * m]) {
+                *b -= sg * q;
+            }
+        }
+        for (node, h) in nodes.into_iter().zip(double_layer) {
+            self.double_layer[node] += sign * h;
+        }
+    }
+}
+
+/// Adds the element's integrals against the source `y`, choosing the rule by distance.
+fn integrate_regular(disc: &Discretization, index: usize, y: [f64; 3], sign: f64, row: &mut Row) {
+    let e = &disc.elements[index];
+    let ratio = distance(y, e.centroid) / e.size;
+    if ratio >= POINT_RATIO {
+        row.add(e.nodes, &disc.point[index], y, sign);
+    } else if ratio >= FAR_RATIO {
+        row.add(e.nodes, &disc.far[index], y, sign);
+    } else if ratio >= NEAR_RATIO {
+        row.add(e.nodes, &disc.near[index], y, sign);
+    } else {
+        subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, row);
+    }
+}
+
+fn subdivide(
+    disc: &Discretization,
+    e: &Element,
+    y: [f64; 3],
+    sign: f64,
+    [s0, t0, h]: [f64; 3],
+    depth: usize,
+    row: &mut Row,
+) {
+    let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
+    if depth == MAX_DEPTH || distance(y, center) >= NEAR_RATIO * h * e.size {
+        let samples = Samples::new(e, e.samples(&disc.near_rule, s0, t0, h), disc.modes);
+        row.add(e.nodes, &samples, y, sign);
+        return;
+    }
+    let half = 0.5 * h;
+    for (ds, dt) in [(0.0, 0.0), (half, 0.0), (0.0, half), (half, half)] {
+        subdivide(disc, e, y, sign, [s0 + ds, t0 + dt, half], depth + 1, row);
+    }
+}
+
+/// Assembles the system for the unknowns `unknowns` (node indices, in unknown order);
+/// `unknown_of[node]` is the inverse map (None for a waterline node, where φ = 0).
+pub(crate) fn assemble(
+    mesh: &Mesh,
+    disc: &Discretization,
+    images: &[Image],
+    unknowns: &[usize],
+    unknown_of: &[Option<usize>],
+) -> Result<System, BemError> {
+    let n = unknowns.len();
+    let m = disc.modes.len();
+    let nodes = mesh.nodes.len();
+    let tolerance = mesh.length_tolerance();
+    let mut matrix = vec![0.0; n * n];
+    let mut rhs = vec![0.0; n * m];
+    let mut free_terms = vec![0.0; n];
+    // Rows are assembled in blocks that sweep the elements together, so that each element's
+    // samples are read from memory once per block rather than once per row.
+    matrix
+        .par_chunks_mut(n * ROW_BLOCK)
+        .zip(rhs.par_chunks_mut(m * ROW_BLOCK))
+        .zip(free_terms.par_chunks_mut(ROW_BLOCK))
+        .enumerate()
+        .try_for_each_init(
+            || vec![0.0; nodes * ROW_BLOCK],
+            |scratch, (block, ((matrix_rows, b), c))| {
+                let first = block * ROW_BLOCK;
+                let rows_here = c.len();
+                scratch.iter_mut().for_each(|v| *v = 0.0);
+                b.iter_mut().for_each(|v| *v = 0.0);
+                let mut rows: Vec<Row> = scratch
+                    .chunks_mut(nodes)
+                    .zip(b.chunks_mut(m))
+                    .take(rows_here)
+                    .map(|(double_layer, rhs)| Row {
+                        double_layer,
+                        closed: 0.0,
+                        rhs,
+                    })
+                    .collect();
+                // The images of each ξ: an image that falls on ξ itself (the direct term, or the
+                // mirror y → −y of a node on the plane y = 0) is singular on the elements
+                // holding ξ.
+                let sources: Vec<Vec<([f64; 3], f64, bool)>> = (first..first + rows_here)
+                    .map(|i| {
+                        let xi = mesh.nodes[unknowns[i]];
+                        images
+                            .iter()
+                            .map(|image| {
+                                let y = image.source(xi);
+                                (y, image.sign, distance(y, xi) <= tolerance)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                for index in 0..disc.elements.len() {
+                    for (r, row) in rows.iter_mut().enumerate() {
+                        let holds_node = &disc.node_elements[unknowns[first + r]];
+                        for &(y, sign, on_node) in &sources[r] {
+                            let corner = on_node
+                                .then(|| holds_node.iter().find(|(el, _)| *el == index))
+                                .flatten();
+                            match corner {
+                                Some(&(_, corner)) => singular(disc, index, corner, y, sign, row),
+                                None => integrate_regular(disc, index, y, sign, row),
+                            }
+                        }
+                    }
+                }
+                for (r, row) in rows.iter_mut().enumerate() {
+                    let i = first + r;
+                    let node = unknowns[i];
+                    let free_term = 1.0 + row.closed;
+                    let diagonal = free_term - row.double_layer[node];
+                    if !(diagonal.is_finite() && diagonal > 0.0) {
+                        return Err(BemError(format!(
+                            "node {node} at {:?}: the collocation equation has diagonal \
+                             {diagonal:e} (degenerate panels around the node?)",
+                            mesh.nodes[node]
+                        )));
+                    }
+                    let matrix_row = &mut matrix_rows[r * n..(r + 1) * n];
+                    for (j, &h) in row.double_layer.iter().enumerate() {
+                        if let Some(u) = unknown_of[j] {
+                            matrix_row[u] = -h / diagonal;
+                        }
+                    }
+                    matrix_row[i] = 1.0;
+                    row.rhs.iter_mut().for_each(|v| *v /= diagonal);
+                    c[r] = free_term;
+                }
+                Ok(())
+            },
+        )?;
+    Ok(System {
+        matrix,
+        rhs,
+        free_terms,
+    })
+}
+
+/// Adds the integrals over element `index` whose corner `corner` is the source point `y`:
+/// Duffy from that corner (a triangle's collapsed corner is first renumbered to corner 0).
+fn singular(
+    disc: &Discretization,
+    index: usize,
+    corner: usize,
+    y: [f64; 3],
+    sign: f64,
+    row: &mut Row,
+) {
+    let e = &disc.elements[index];
+    let (local, corner) = if e.is_triangle() && corner >= 2 {
+        (e.triangle_from(2), 0)
+    } else {
+        (e.clone(), corner)
+    };
+    let points = local.samples(&disc.duffy[corner], 0.0, 0.0, 1.0);
+    let samples = Samples::new(&local, points, disc.modes);
+    row.add(local.nodes, &samples, y, sign);
+}
+
+/// W (nodes × modes, row-major): W_jk = Σ_e ∫_e N_j (u_k · n_e) dS, with u_k interpolated by the
+/// shape functions, so that A_kr = −ρ Σ_j φ_rj W_jk. 2 × 2 Gauss is exact here (the integrand
+/// is of degree 3 in each parameter); 3 × 3 is used for margin on distorted panels.
+pub(crate) fn normal_velocity_moments(mesh: &Mesh, modes: &[DryMode]) -> Vec<f64> {
+    let m = modes.len();
+    let rule = gauss_square(3);
+    let mut w = vec![0.0; mesh.nodes.len() * m];
+    for e in (0..mesh.panels.len()).map(|p| Element::new(mesh, p)) {
+        for smp in e.samples(&rule, 0.0, 0.0, 1.0) {
+            for (k, mode) in modes.iter().enumerate() {
+                let mut u = [0.0; 3];
+                for b in 0..4 {
+                    let ub = mode.shape[e.nodes[b]];
+                    for d in 0..3 {
+                        u[d] += smp.shape[b] * ub[d];
+                    }
+                }
+                let un = dot(u, smp.normal);
+                for a in 0..4 {
+                    w[e.nodes[a] * m + k] += smp.shape[a] * un;
+                }
+            }
+        }
+    }
+    w
+}
