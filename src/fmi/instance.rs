@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::Instant;
 
-use crate::bem::{self, Progress, Solver};
+use crate::bem::{self, Progress};
 use crate::dynamics::{Parameters, Simulator, State, Structure};
 
 use super::resources::BundledModel;
@@ -49,9 +49,6 @@ impl Phase {
 /// Added mass per geometry, shared by every instance of the same FMU in the process (keyed by
 /// guid, which is a digest of the model file): a second instance or an fmi2Reset costs no BEM.
 static STRUCTURES: Mutex<Option<HashMap<String, Arc<Structure>>>> = Mutex::new(None);
-
-/// Panels up to which the dense LU is used; larger meshes use the iterative solver.
-const DENSE_LU_PANELS: usize = 3000;
 
 /// The highest output derivative order fmi2GetRealOutputDerivatives answers
 /// (modelDescription's maxOutputDerivativeOrder).
@@ -244,17 +241,14 @@ impl Instance {
             return Ok(s);
         }
         let model = &self.bundled.model;
-        let solver = if model.mesh.panels.len() <= DENSE_LU_PANELS {
-            Solver::DenseLu
-        } else {
-            Solver::Iterative {
-                relative_tolerance: 1e-10,
-            }
-        };
+        // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
+        // the one the analysis reports.
+        let defaults = bem::Options::default();
         self.progress(&format!(
-            "computing the generalized added mass of {} modes on {} panels ({solver:?})",
+            "computing the generalized added mass of {} modes on {} panels ({:?})",
             model.mode_count(),
-            model.mesh.panels.len()
+            model.mesh.panels.len(),
+            defaults.solver
         ));
         let started = Instant::now();
         // The BEM may report from worker threads; only this (the master's) thread calls the
@@ -265,8 +259,8 @@ impl Instance {
             let _ = sender.send(text.to_string());
         });
         let options = bem::Options {
-            solver,
             progress: Some(progress),
+            ..defaults
         };
         let result = std::thread::scope(|scope| {
             let worker = scope.spawn(move || Structure::from_model(model, &options));
