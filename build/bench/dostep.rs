@@ -3,8 +3,9 @@
 //! 1. The cost of one fmi2DoStep (fixed step, constant force) for M = 12 and M = 24 modes, and
 //!    with the force and its derivative set before every step (a coupled co-simulation).
 //! 2. The time from fmi2Instantiate to the end of fmi2ExitInitializationMode (BEM + wet modes)
-//!    for the floating hemisphere and, if `WETMODES_BENCH_MODEL` names a model file (the
-//!    bundled container ship, see build/package-example.sh), for that model.
+//!    for the model file named by `WETMODES_BENCH_MODEL` (the bundled container ship, see
+//!    build/package-example.sh), or else for a floating hemisphere of the paper's size
+//!    (10 800 panels, 12 modes); once for a first instance and once with the added mass cached.
 //!
 //! Run: `cargo bench --bench dostep`.
 
@@ -143,7 +144,27 @@ fn main() {
     for modes in [12, 24] {
         bench_dostep(modes);
     }
-    if let Some(path) = std::env::var_os("WETMODES_BENCH_MODEL") {
-        bench_initialization(Path::new(&path));
+    let given = std::env::var_os("WETMODES_BENCH_MODEL");
+    let path = match &given {
+        Some(path) => PathBuf::from(path),
+        None => {
+            // A stand-in of the paper's size: 3·60² = 10 800 panels, 12 modes.
+            let spec: Vec<(usize, f64, f64)> = (0..12)
+                .map(|r| (2 * r + 1, 0.5 + 0.25 * r as f64, 1.0e7))
+                .collect();
+            let json = floating_hemisphere_model(5.0, 60, &spec)
+                .expect("valid hemisphere")
+                .to_json();
+            let path = std::env::temp_dir().join(format!(
+                "wetmodes-bench-hemisphere-10800-{}.json",
+                std::process::id()
+            ));
+            std::fs::write(&path, json).expect("temporary model file");
+            path
+        }
+    };
+    bench_initialization(&path);
+    if given.is_none() {
+        let _ = std::fs::remove_file(&path);
     }
 }
