@@ -8,6 +8,17 @@
 //! the solver works on two half-size problems; WETMODES_BENCH_FULL=1 turns that off (the full
 //! 10 209-unknown system: 4× the matrix, 2× the assembly). WETMODES_BENCH_DIVISIONS=40,58 picks
 //! the hemisphere divisions d (3·d² panels) to run.
+//!
+//! Measured 2026-12-13 on the shared 2-core machine (load average 2.2–2.4 from other builds):
+//!
+//!   panels solver assembly_s solve_s total_s iter peak_MB heave_err  P1_err     P3_err     P5_err
+//!    1200  GMRES   0.076     0.005   0.082   15     15   −4.799e-3 −8.344e-3 −2.425e-2 −4.822e-2
+//!    4800  GMRES   0.562     0.047   0.615   15    117   −1.192e-3 −2.087e-3 −6.108e-3 −1.231e-2
+//!   10092  GMRES   2.132     0.250   2.401   15    436   −5.658e-4 −9.925e-4 −2.908e-3 −5.874e-3
+//!   10092  LU      2.047     3.892   5.961    -    824   (same digits; A differs from GMRES by 1.9e-11)
+//!   10092  GMRES, symmetry off: 3.357 + 0.569 = 3.957 s, 838 MB
+//!
+//! Wall times vary by 2–3× with the load of the shared machine; the accuracy columns do not.
 
 use std::f64::consts::PI;
 
