@@ -108,6 +108,30 @@ fn box_free_terms_are_the_fluid_solid_angle() {
     }
 }
 
+/// The floating box (−1 ≤ z ≤ 0): the free term comes from the box closed by its mirror image
+/// above z = 0, so the bottom has ½ on faces, ¾ on edges, ⅞ at corners, the vertical edges ¾,
+/// and waterline nodes (z = 0) are not collocated. Study: within 9.1e-7 at d = 4.
+#[test]
+fn floating_box_free_terms_come_from_the_box_and_its_image() {
+    let model = box_model(4, true);
+    let a = lu(&model);
+    for (node, p) in model.mesh.nodes.iter().enumerate() {
+        if p[2] == 0.0 {
+            assert!(
+                a.free_terms[node].is_none(),
+                "waterline node {node} collocated"
+            );
+            continue;
+        }
+        let on_faces = usize::from(p[0].abs() == 1.0)
+            + usize::from(p[1].abs() == 0.5)
+            + usize::from(p[2] == -1.0);
+        let expected = [f64::NAN, 0.5, 0.75, 0.875][on_faces];
+        let c = a.free_terms[node].expect("a node below the waterline is collocated");
+        assert!((c - expected).abs() < 2e-6, "node {node} at {p:?}: c = {c}");
+    }
+}
+
 #[test]
 #[ignore = "convergence study: prints the table of prolate_spheroid_surge_and_sway_match_lamb"]
 fn spheroid_study() {
