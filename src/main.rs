@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cli;
+mod cli_example;
 
 #[derive(Parser)]
 #[command(
@@ -28,12 +29,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Generate a bundled example model.
+    Example {
+        #[command(subcommand)]
+        example: cli_example::Example,
+    },
+    /// Compare the container ship's dry and wet frequencies with the paper's Tables 3 and 4.
+    PaperTables {
+        /// The wetted-surface mesh density.
+        #[arg(long, value_enum, default_value = "paper")]
+        mesh: cli_example::MeshArg,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Analyze { model, json } => cli::analyze(&model, json),
+        Command::Example { example } => cli_example::example(example),
+        Command::PaperTables { mesh } => cli_example::paper_tables(mesh),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,1 +1,141 @@
-//! The 171 m container ship of the reference paper (Tables 1–4): hull, loading conditions, dry modes.
+//! The 171 m container ship of the reference paper (Tables 1–4): hull, loading conditions, dry
+//! modes, generated as a [`Model`] for either loading condition.
+//!
+//! - [`hull`]: the parametric hull form (x forward from the AP, y to port, ζ up from the keel).
+//! - [`hydrostatics`]: displacement by sections, the draught that floats a weight, mesh volume.
+//! - [`mesh`]: the wetted-surface panel mesh below a waterline (z = 0 at the free surface).
+//! - [`loading`]: the loading conditions of Table 2 as mass items along the hull.
+//! - [`beam`]: the free–free Timoshenko hull-girder beam and its dry modes.
+//! - [`dry_modes`]: the beam modes as displacements of the mesh nodes.
+//! - [`paper`]: the paper's Tables 3 and 4 and the comparison with them.
+//!
+//! The full-load condition floats at the design draught of 10 m (where the hull's displacement
+//! equals its weight, 31 593 t); the ballast condition (20 783.5 t) floats at the even-keel
+//! draught found from the hydrostatics ([`draught`]). Generation is deterministic.
+
+pub mod beam;
+pub mod dry_modes;
+pub mod hull;
+pub mod hydrostatics;
+pub mod loading;
+pub mod mesh;
+pub mod paper;
+
+use std::fmt;
+
+pub use loading::Condition;
+
+use crate::model::{Fluid, Model};
+
+/// How fine the wetted-surface mesh is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MeshDensity {
+    /// About 1 000–1 700 panels: for tests.
+    Coarse,
+    /// About 2 600–4 000 panels.
+    Medium,
+    /// About the paper's 10 772 (full load) and 6 739 (ballast) panels.
+    Paper,
+}
+
+impl MeshDensity {
+    /// All densities, coarsest first.
+    pub const ALL: [MeshDensity; 3] =
+        [MeshDensity::Coarse, MeshDensity::Medium, MeshDensity::Paper];
+
+    /// The name used on the command line: "coarse", "medium" or "paper".
+    pub fn name(self) -> &'static str {
+        match self {
+            MeshDensity::Coarse => "coarse",
+            MeshDensity::Medium => "medium",
+            MeshDensity::Paper => "paper",
+        }
+    }
+
+    /// Panels along the length and around each half-girth for a condition: the same stations
+    /// for both, the girth count scaled with the wetted girth (about 2:3 ballast to full load).
+    pub fn resolution(self, condition: Condition) -> mesh::Resolution {
+        let (stations, full, ballast) = match self {
+            MeshDensity::Coarse => (64, 13, 8),
+            MeshDensity::Medium => (100, 20, 13),
+            MeshDensity::Paper => (160, 34, 21),
+        };
+        let girth = match condition {
+            Condition::FullLoad => full,
+            Condition::Ballast => ballast,
+        };
+        mesh::Resolution { stations, girth }
+    }
+}
+
+/// The number of beam elements over Lbp (2.85 m each); see the convergence notes in the tests.
+pub const BEAM_ELEMENTS: usize = 60;
+
+/// Why the container ship could not be generated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenerateError(pub String);
+
+impl fmt::Display for GenerateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "container ship: {}", self.0)
+    }
+}
+
+impl std::error::Error for GenerateError {}
+
+/// The even-keel draught of a condition in m: the design draught for full load, the draught
+/// whose displacement is the condition's weight for ballast.
+pub fn draught(condition: Condition) -> Result<f64, GenerateError> {
+    match condition {
+        Condition::FullLoad => Ok(hull::DESIGN_DRAUGHT),
+        Condition::Ballast => hydrostatics::draught_for(condition.total_mass()).ok_or_else(|| {
+            GenerateError(format!(
+                "the hull does not float the {} condition's {} t",
+                condition.name(),
+                condition.total_mass() / 1000.0
+            ))
+        }),
+    }
+}
+
+/// The hull-girder beam of a condition: [`beam::HULL_GIRDER`] carrying the condition's masses.
+pub fn beam(condition: Condition) -> beam::Beam {
+    beam::Beam::new(beam::HULL_GIRDER, &condition.items(), BEAM_ELEMENTS)
+}
+
+/// Generates the validated model of the container ship in a loading condition: the wetted
+/// surface below its waterline (free surface z = 0, sea water 1025 kg/m³) and the first
+/// [`dry_modes::MODE_COUNT`] flexible dry modes of the beam, scaled to a_r = 1 t·m².
+pub fn generate(condition: Condition, density: MeshDensity) -> Result<Model, GenerateError> {
+    let draught = draught(condition)?;
+    let mesh = mesh::wetted_surface(draught, density.resolution(condition));
+    let beam = beam(condition);
+    let modes = beam
+        .modes(dry_modes::MODE_COUNT, dry_modes::GENERALIZED_MASS)
+        .map_err(GenerateError)?;
+    let dry = dry_modes::dry_modes(&beam, &modes, &mesh, draught);
+    let description = format!(
+        "171 m container ship (Lbp 171 m, B 28 m, D 16.1 m) of Ergin & Uğurlu's hydroelastic \
+         study, {} condition: {:.1} t, even keel at draught {:.3} m; {} wetted panels ({} mesh); \
+         {} flexible dry modes of a Timoshenko hull-girder beam, generalized mass 1 t·m² each. \
+         x forward from the aft perpendicular, y to port, z up from the waterline.",
+        condition.name(),
+        condition.total_mass() / 1000.0,
+        draught,
+        mesh.panels.len(),
+        density.name(),
+        dry.len()
+    );
+    Model::new(
+        "generated container ship",
+        format!("container-ship-{}", condition.name()),
+        description,
+        Fluid {
+            density: hydrostatics::SEAWATER_DENSITY,
+            free_surface_z: Some(0.0),
+        },
+        mesh,
+        dry,
+    )
+    .map_err(|e| GenerateError(e.to_string()))
+}

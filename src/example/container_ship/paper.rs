@@ -1,0 +1,206 @@
+//! The reference paper's values for the container ship (Tables 2–4) and the comparison of a wet
+//! analysis with them.
+
+use std::fmt::Write as _;
+
+use super::beam::Family;
+use super::loading::Condition;
+use crate::model::Model;
+use crate::wet::WetAnalysis;
+
+/// One row of Table 3 or 4: a global mode and its frequencies in Hz.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PaperMode {
+    /// The paper's label, e.g. "1. Torsion".
+    pub label: &'static str,
+    /// The family of the corresponding mode of our beam model: vertical bending, or horizontal
+    /// bending and torsion.
+    pub family: Family,
+    /// Its place (1-based) among the flexible modes of that family in ascending frequency.
+    pub order: usize,
+    /// In vacuo (dry) frequency of the paper's FE model.
+    pub in_vacuo_fem_hz: f64,
+    /// Wet frequency from the paper's FE model with acoustic fluid elements (missing for the
+    /// ballast condition's 2nd bending).
+    pub wet_fem_hz: Option<f64>,
+    /// Wet frequency from the paper's BEM.
+    pub wet_bem_hz: f64,
+}
+
+const fn row(
+    label: &'static str,
+    (family, order): (Family, usize),
+    in_vacuo_fem_hz: f64,
+    wet_fem_hz: Option<f64>,
+    wet_bem_hz: f64,
+) -> PaperMode {
+    PaperMode {
+        label,
+        family,
+        order,
+        in_vacuo_fem_hz,
+        wet_fem_hz,
+        wet_bem_hz,
+    }
+}
+
+/// The paper's first five global modes of a condition (Table 3 full load, Table 4 ballast).
+///
+/// The paper shows no shapes beyond these labels, so its modes are matched with ours by family
+/// and order: its two bending modes with our first two vertical modes, its "1. Torsion",
+/// "Bend.&Tors." and "2. Torsion" with our first three coupled horizontal bending and torsion
+/// modes. (By the strain energy of our beam, its first coupled mode is more bending than
+/// torsion, and its second nearly pure torsion: see the names of the generated modes.)
+pub fn modes(condition: Condition) -> [PaperMode; 5] {
+    const T1: (Family, usize) = (Family::Lateral, 1);
+    const V2: (Family, usize) = (Family::Vertical, 1);
+    const HT: (Family, usize) = (Family::Lateral, 2);
+    const T2: (Family, usize) = (Family::Lateral, 3);
+    const V3: (Family, usize) = (Family::Vertical, 2);
+    match condition {
+        Condition::FullLoad => [
+            row("1. Torsion", T1, 1.119, Some(0.998), 0.999),
+            row("1. Bending", V2, 1.331, Some(1.015), 1.041),
+            row("Bend.&Tors.", HT, 1.515, Some(1.328), 1.349),
+            row("2. Torsion", T2, 2.547, Some(2.325), 2.344),
+            row("2. Bending", V3, 2.676, Some(2.059), 2.072),
+        ],
+        Condition::Ballast => [
+            row("1. Torsion", T1, 1.340, Some(1.221), 1.217),
+            row("1. Bending", V2, 1.608, Some(1.290), 1.210),
+            row("Bend.&Tors.", HT, 1.981, Some(1.787), 1.776),
+            row("2. Torsion", T2, 3.337, Some(2.504), 2.386),
+            row("2. Bending", V3, 3.455, None, 3.129),
+        ],
+    }
+}
+
+/// The number of hydrodynamic panels of the paper's mesh of a condition.
+pub fn panel_count(condition: Condition) -> usize {
+    match condition {
+        Condition::FullLoad => 10_772,
+        Condition::Ballast => 6_739,
+    }
+}
+
+/// One row of our comparison with the paper.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    pub paper: PaperMode,
+    /// The name of our dry mode matched with the paper's.
+    pub name: String,
+    /// Our dry frequency of the mode in Hz.
+    pub dry_hz: f64,
+    /// Our wet frequency in Hz: of the wet mode whose dominant dry mode is this one (None if no
+    /// wet mode is dominated by it).
+    pub wet_hz: Option<f64>,
+}
+
+/// The index of the model's dry mode matched with a paper's mode: by family (told by the
+/// name: ours have "vertical bending" in the names of vertical modes) and order.
+pub fn matched_dry_mode(model: &Model, paper: &PaperMode) -> Result<usize, String> {
+    let mut family: Vec<usize> = (0..model.modes.len())
+        .filter(|&r| {
+            let vertical = model.modes[r].name.contains("vertical bending");
+            vertical == (paper.family == Family::Vertical)
+        })
+        .collect();
+    family.sort_by(|&a, &b| {
+        model.modes[a]
+            .frequency_hz
+            .total_cmp(&model.modes[b].frequency_hz)
+    });
+    family.get(paper.order - 1).copied().ok_or_else(|| {
+        format!(
+            "the model has no mode {} of the {:?} family (for the paper's {})",
+            paper.order, paper.family, paper.label
+        )
+    })
+}
+
+/// Matches the paper's modes with the model's dry modes (by family and order, the family told
+/// by the name: ours have "vertical bending" in the names of vertical modes) and with the wet
+/// modes (the wet mode whose dominant dry mode it is; of several, the one it dominates most).
+pub fn compare(
+    condition: Condition,
+    model: &Model,
+    wet: &WetAnalysis,
+) -> Result<Vec<Comparison>, String> {
+    modes(condition)
+        .into_iter()
+        .map(|paper| {
+            let r = matched_dry_mode(model, &paper)?;
+            let wet_hz = wet
+                .dominant
+                .iter()
+                .enumerate()
+                .filter(|(_, d)| d.dry_mode == r)
+                .max_by(|a, b| a.1.share.total_cmp(&b.1.share))
+                .map(|(j, _)| wet.frequencies_hz[j]);
+            Ok(Comparison {
+                paper,
+                name: model.modes[r].name.clone(),
+                dry_hz: model.modes[r].frequency_hz,
+                wet_hz,
+            })
+        })
+        .collect()
+}
+
+/// The comparison as a text table: our dry and wet frequencies beside the paper's columns, the
+/// differences in percent and the wet/dry ratios.
+pub fn format_table(title: &str, rows: &[Comparison]) -> String {
+    let percent = |ours: f64, theirs: f64| format!("{:+.1}", 100.0 * (ours / theirs - 1.0));
+    let hz = |f: Option<f64>| f.map_or("-".to_string(), |f| format!("{f:.3}"));
+    let mut out = String::new();
+    let _ = writeln!(out, "{title}");
+    let _ = writeln!(
+        out,
+        "frequencies in Hz; diff% = ours vs the paper's; w/d = wet/dry frequency ratio (ours, \
+         the paper's BEM wet over FEM dry)"
+    );
+    let _ = writeln!(
+        out,
+        "{:<12} {:<36} {:>7} {:>7} {:>6} | {:>7} {:>7} {:>7} {:>7} {:>7} | {:>6} {:>6}",
+        "paper mode",
+        "our dry mode",
+        "FEM dry",
+        "ours",
+        "diff%",
+        "FEM wet",
+        "BEM wet",
+        "ours",
+        "vs FEM%",
+        "vs BEM%",
+        "w/d",
+        "paper"
+    );
+    for r in rows {
+        let p = &r.paper;
+        let (vs_fem, vs_bem, ratio) = match r.wet_hz {
+            Some(w) => (
+                p.wet_fem_hz.map_or("-".to_string(), |f| percent(w, f)),
+                percent(w, p.wet_bem_hz),
+                format!("{:.3}", w / r.dry_hz),
+            ),
+            None => ("-".to_string(), "-".to_string(), "-".to_string()),
+        };
+        let _ = writeln!(
+            out,
+            "{:<12} {:<36} {:>7.3} {:>7.3} {:>6} | {:>7} {:>7.3} {:>7} {:>7} {:>7} | {:>6} {:>6.3}",
+            p.label,
+            r.name,
+            p.in_vacuo_fem_hz,
+            r.dry_hz,
+            percent(r.dry_hz, p.in_vacuo_fem_hz),
+            hz(p.wet_fem_hz),
+            p.wet_bem_hz,
+            hz(r.wet_hz),
+            vs_fem,
+            vs_bem,
+            ratio,
+            p.wet_bem_hz / p.in_vacuo_fem_hz
+        );
+    }
+    out
+}

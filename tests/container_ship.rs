@@ -1,0 +1,338 @@
+//! The bundled container ship: hydrostatics, mesh, beam modes and their mapping to the mesh,
+//! checked against the paper's numbers and against the beam's own mass and kinematics.
+
+use nalgebra::DMatrix;
+
+use wetmodes::example::container_ship::beam::{Family, HULL_GIRDER};
+use wetmodes::example::container_ship::dry_modes::GENERALIZED_MASS;
+use wetmodes::example::container_ship::{
+    self, Condition, MeshDensity, draught, generate, hull, hydrostatics, paper,
+};
+use wetmodes::wet;
+
+/// Displacement = weight within 0.5 %, both by sections and by the panel mesh (divergence
+/// theorem). The section integral is exact to quadrature error (< 1e-8); the mesh, whose flat
+/// panels cut inside the curved hull, converges from below with the panel count. Measured mesh
+/// displacement vs weight: full load −0.167 % (coarse, 1 664 panels), −0.061 % (medium),
+/// −0.010 % (paper, 10 880); ballast −0.472 % (coarse, 1 024), −0.177 % (medium), −0.064 %
+/// (paper, 6 720). The coarse ballast mesh is too close to the limit to test; medium is tested.
+#[test]
+fn displacement_equals_weight() {
+    for condition in Condition::ALL {
+        let t = draught(condition).unwrap();
+        let weight = condition.total_mass();
+        let by_sections = hydrostatics::displacement(t);
+        assert!(
+            (by_sections / weight - 1.0).abs() < 5e-3,
+            "{condition:?}: sections {by_sections} kg vs weight {weight} kg"
+        );
+        let mesh =
+            container_ship::mesh::wetted_surface(t, MeshDensity::Medium.resolution(condition));
+        let by_mesh = hydrostatics::SEAWATER_DENSITY * hydrostatics::mesh_volume(&mesh);
+        assert!(
+            (by_mesh / weight - 1.0).abs() < 5e-3,
+            "{condition:?}: mesh {by_mesh} kg vs weight {weight} kg"
+        );
+    }
+    // The full-load condition floats at the design draught; the ballast one is found.
+    assert_eq!(draught(Condition::FullLoad).unwrap(), hull::DESIGN_DRAUGHT);
+    let ballast = draught(Condition::Ballast).unwrap();
+    assert!((6.0..8.0).contains(&ballast), "ballast draught {ballast}");
+}
+
+/// The Table 1 block coefficient: Cb = ∇/(L B T) ≈ 0.64 at the design draught.
+#[test]
+fn block_coefficient_is_a_container_ships() {
+    let cb = hydrostatics::displaced_volume(10.0) / (171.0 * 28.0 * 10.0);
+    assert!((cb - 0.6437).abs() < 0.003, "Cb {cb}");
+}
+
+/// The five dry frequencies within 3 % of the paper's Tables 3 and 4, both conditions. Beam
+/// convergence (full load, 30 / 60 / 120 elements): 1.1351 / 1.1375 / 1.1377, 1.3290 / 1.3307 /
+/// 1.3307, 1.4868 / 1.4877 / 1.4878, 2.4796 / 2.4827 / 2.4827, 2.6889 / 2.6846 / 2.6828 Hz, so
+/// the 60 elements used are within 0.07 % of converged; the largest deviations from the paper
+/// are +2.6 % (ballast 1st lateral mode) and −2.5 % (full-load 3rd lateral mode).
+#[test]
+fn dry_frequencies_match_the_paper() {
+    for condition in Condition::ALL {
+        let model = generate(condition, MeshDensity::Coarse).unwrap();
+        for row in paper::modes(condition) {
+            let r = paper::matched_dry_mode(&model, &row).unwrap();
+            let ours = model.modes[r].frequency_hz;
+            let deviation = ours / row.in_vacuo_fem_hz - 1.0;
+            assert!(
+                deviation.abs() < 0.03,
+                "{condition:?} {}: ours {ours} Hz ({}) vs paper {} Hz",
+                row.label,
+                model.modes[r].name,
+                row.in_vacuo_fem_hz
+            );
+        }
+    }
+}
+
+/// The beam's modes are orthogonal in its mass matrix and have the generalized mass written
+/// into the model, 1 t·m². (Within a family the eigenvectors of the Cholesky-transformed
+/// symmetric problem are orthogonal to rounding, ~1e-12 relative; vertical and lateral modes are
+/// orthogonal by construction.)
+#[test]
+fn beam_modes_are_mass_orthogonal() {
+    for condition in Condition::ALL {
+        let beam = container_ship::beam(condition);
+        let modes = beam.modes(12, GENERALIZED_MASS).unwrap();
+        for family in [Family::Vertical, Family::Lateral] {
+            let m = beam.mass_matrix(family);
+            let of_family: Vec<_> = modes.iter().filter(|x| x.family == family).collect();
+            assert!(of_family.len() >= 2);
+            for (i, a) in of_family.iter().enumerate() {
+                for (j, b) in of_family.iter().enumerate() {
+                    let product = a.dofs.dot(&(m * &b.dofs));
+                    let expected = if i == j { GENERALIZED_MASS } else { 0.0 };
+                    assert!(
+                        (product - expected).abs() < 1e-8 * GENERALIZED_MASS,
+                        "{condition:?} {} · {}: {product}",
+                        a.name,
+                        b.name
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The generalized masses written into the model are the modal masses of the written shapes:
+/// computed here independently of the beam's matrices, as ∫|u|² dm over the mass items with the
+/// 3-D kinematics of the shapes (u is linear over a section, so each item contributes
+/// m (|u(0, ζ_c)|² + k_y²|∂u/∂y|² + k_z²|∂u/∂z|²) per length), by 2 000-point midpoint
+/// quadrature along the length. The beam averages the mass items over each of its 60 elements,
+/// which makes the two differ: measured −0.24 % … +0.11 % over the 12 modes of both conditions
+/// (largest for the 6- and 7-node modes); 0.5 % is tested.
+#[test]
+fn generalized_masses_are_the_modal_masses_of_the_shapes() {
+    for condition in Condition::ALL {
+        let model = generate(condition, MeshDensity::Coarse).unwrap();
+        let beam = container_ship::beam(condition);
+        let modes = beam.modes(12, GENERALIZED_MASS).unwrap();
+        let items = condition.items();
+        for (dry, mode) in model.modes.iter().zip(&modes) {
+            assert_eq!(dry.name, mode.name);
+            assert_eq!(dry.generalized_mass, GENERALIZED_MASS);
+            let n = 2000;
+            let dx = hull::LENGTH / n as f64;
+            let mut kinetic = 0.0;
+            for k in 0..n {
+                let x = (k as f64 + 0.5) * dx;
+                let motion = beam.section_motion(mode, x);
+                for item in &items {
+                    let covered = item.overlap(x - 0.5 * dx, x + 0.5 * dx);
+                    if covered == 0.0 {
+                        continue;
+                    }
+                    let zc = item.centre_height;
+                    let u0 = motion.displacement(&HULL_GIRDER, 0.0, zc);
+                    let uy = motion.displacement(&HULL_GIRDER, 1.0, zc);
+                    let uz = motion.displacement(&HULL_GIRDER, 0.0, zc + 1.0);
+                    let mut sum = 0.0;
+                    for c in 0..3 {
+                        sum += u0[c].powi(2)
+                            + item.gyradius_y.powi(2) * (uy[c] - u0[c]).powi(2)
+                            + item.gyradius_z.powi(2) * (uz[c] - u0[c]).powi(2);
+                    }
+                    kinetic += item.mass_per_length() * covered * sum;
+                }
+            }
+            assert!(
+                (kinetic / dry.generalized_mass - 1.0).abs() < 5e-3,
+                "{condition:?} {}: ∫|u|² dm = {kinetic} vs a_r = {}",
+                dry.name,
+                dry.generalized_mass
+            );
+        }
+    }
+}
+
+/// The nodal displacements are the beam's: at the stem and the sternpost (mesh stations that are
+/// beam nodes) they are the node's degrees of freedom, and at every station the sections move as
+/// rigid plane sections: the twist read from port and starboard vertical displacements equals
+/// the beam's interpolated twist.
+#[test]
+fn nodal_displacements_follow_the_beam_kinematics() {
+    let condition = Condition::FullLoad;
+    let t = draught(condition).unwrap();
+    let model = generate(condition, MeshDensity::Coarse).unwrap();
+    let beam = container_ship::beam(condition);
+    let modes = beam.modes(12, GENERALIZED_MASS).unwrap();
+    let s = &HULL_GIRDER;
+    let last = beam.nodes.len() - 1;
+    for (dry, mode) in model.modes.iter().zip(&modes) {
+        let scale = dry
+            .shape
+            .iter()
+            .flat_map(|u| u.iter())
+            .fold(0.0_f64, |a, v| a.max(v.abs()));
+        for (node, &[x, y, z]) in model.mesh.nodes.iter().enumerate() {
+            let u = dry.shape[node];
+            let zeta = z + t;
+            let beam_node = if x == 0.0 {
+                Some(0)
+            } else if x == hull::LENGTH {
+                Some(last)
+            } else {
+                None
+            };
+            if let Some(b) = beam_node {
+                assert_eq!(y, 0.0);
+                let d = &mode.dofs;
+                let expected = match mode.family {
+                    Family::Vertical => [
+                        -(zeta - s.neutral_axis_height) * d[2 * b + 1],
+                        0.0,
+                        d[2 * b],
+                    ],
+                    Family::Lateral => [
+                        0.0,
+                        d[4 * b] - (zeta - s.shear_centre_height) * d[4 * b + 2],
+                        0.0,
+                    ],
+                };
+                for c in 0..3 {
+                    assert!(
+                        (u[c] - expected[c]).abs() < 1e-12 * scale,
+                        "{} node {node} at the {}: {u:?} vs {expected:?}",
+                        dry.name,
+                        if b == 0 { "sternpost" } else { "stem" }
+                    );
+                }
+            }
+        }
+        // Plane sections: the mirror pairs give the twist and the horizontal rotation.
+        for (node, &[x, y, z]) in model.mesh.nodes.iter().enumerate() {
+            if y <= 0.0 {
+                continue;
+            }
+            let mirror = model
+                .mesh
+                .nodes
+                .iter()
+                .position(|&p| p == [x, -y, z])
+                .expect("every port node has a starboard mirror");
+            let (port, starboard) = (dry.shape[node], dry.shape[mirror]);
+            let motion = beam.section_motion(mode, x);
+            let twist = (port[2] - starboard[2]) / (2.0 * y);
+            let rotation = -(port[0] - starboard[0]) / (2.0 * y);
+            let tolerance = 1e-9 * scale / y.max(1.0);
+            assert!(
+                (twist - motion.twist).abs() < tolerance,
+                "{}: twist",
+                dry.name
+            );
+            assert!(
+                (rotation - motion.horizontal_rotation).abs() < tolerance,
+                "{}: horizontal rotation",
+                dry.name
+            );
+            // Symmetric (vertical) or antisymmetric (lateral) about the centreline, exactly.
+            let sign = match mode.family {
+                Family::Vertical => [1.0, -1.0, 1.0],
+                Family::Lateral => [-1.0, 1.0, -1.0],
+            };
+            for c in 0..3 {
+                assert_eq!(
+                    port[c],
+                    sign[c] * starboard[c],
+                    "{}: mirror symmetry",
+                    dry.name
+                );
+            }
+        }
+    }
+}
+
+/// The generated model passes the model validation (generate calls Model::new) and is the same
+/// bytes every time.
+#[test]
+fn generation_is_valid_and_deterministic() {
+    for condition in Condition::ALL {
+        let a = generate(condition, MeshDensity::Coarse).unwrap().to_json();
+        let b = generate(condition, MeshDensity::Coarse).unwrap().to_json();
+        assert_eq!(a, b);
+        let read = wetmodes::model::Model::from_json(&a, "round trip").unwrap();
+        assert_eq!(read.mode_count(), 12);
+        assert_eq!(read.fluid.free_surface_z, Some(0.0));
+    }
+}
+
+/// The paper-size meshes: panel counts within 5 % of the paper's, port/starboard symmetric with
+/// exactly negated y and shared centreline nodes, no duplicate nodes, waterline exactly z = 0,
+/// nothing above it, and every panel's normal (n2 − n1) × (n4 − n1) pointing away from the
+/// hull's centre plane or down (out of the hull into the water).
+#[test]
+fn paper_meshes_are_symmetric_and_the_papers_size() {
+    for condition in Condition::ALL {
+        let t = draught(condition).unwrap();
+        let mesh =
+            container_ship::mesh::wetted_surface(t, MeshDensity::Paper.resolution(condition));
+        let target = paper::panel_count(condition) as f64;
+        let count = mesh.panels.len() as f64;
+        assert!(
+            (count / target - 1.0).abs() < 0.05,
+            "{condition:?}: {count} panels"
+        );
+        let mut sorted: Vec<[u64; 3]> = mesh
+            .nodes
+            .iter()
+            .map(|p| p.map(|c| (c + 0.0).to_bits()))
+            .collect();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), mesh.nodes.len(), "duplicate nodes");
+        for &[x, y, z] in &mesh.nodes {
+            assert!(z <= 0.0);
+            if y != 0.0 {
+                let mirror = [x, -y, z].map(|c| (c + 0.0).to_bits());
+                assert!(
+                    sorted.binary_search(&mirror).is_ok(),
+                    "no mirror of {x} {y} {z}"
+                );
+            }
+        }
+        let waterline = mesh.nodes.iter().filter(|p| p[2] == 0.0).count();
+        let stations = MeshDensity::Paper.resolution(condition).stations;
+        assert_eq!(waterline, 2 * (stations + 1) - 2, "waterline nodes");
+        for (i, panel) in mesh.panels.iter().enumerate() {
+            let p = panel.map(|n| mesh.nodes[n]);
+            let a = [p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]];
+            let b = [p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]];
+            let normal = [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ];
+            let centroid_y = p.iter().map(|q| q[1]).sum::<f64>() / 4.0;
+            let outward = normal[1] * centroid_y.signum() - normal[2];
+            assert!(outward > 0.0, "{condition:?} panel {i}: normal {normal:?}");
+        }
+    }
+}
+
+/// The table against the paper with a synthetic added mass: A = k a (every mode's added mass k
+/// times its generalized mass, uncoupled) lowers every frequency by exactly 1/√(1 + k).
+#[test]
+fn paper_table_with_a_synthetic_added_mass() {
+    let condition = Condition::Ballast;
+    let model = generate(condition, MeshDensity::Coarse).unwrap();
+    let a = model.generalized_masses();
+    let k = 0.44;
+    let added = DMatrix::from_fn(a.len(), a.len(), |i, j| if i == j { k * a[i] } else { 0.0 });
+    let analysis = wet::analyze(&a, &model.generalized_stiffnesses(), &added).unwrap();
+    let rows = paper::compare(condition, &model, &analysis).unwrap();
+    assert_eq!(rows.len(), 5);
+    for row in &rows {
+        let wet = row.wet_hz.unwrap();
+        assert!((wet / row.dry_hz - 1.0 / (1.0_f64 + k).sqrt()).abs() < 1e-9);
+    }
+    let table = paper::format_table("ballast", &rows);
+    assert!(table.contains("2. Bending"));
+    assert!(table.contains(&format!("{:.3}", 1.0 / (1.0_f64 + k).sqrt())));
+    assert_eq!(table.lines().count(), 3 + 5);
+}
