@@ -94,10 +94,8 @@ pub fn paper_tables(mesh: MeshArg) -> Result<(), String> {
     for condition in Condition::ALL {
         let model = container_ship::generate(condition, density).map_err(|e| e.to_string())?;
         let options = bem::Options {
-            solver: bem::Solver::Iterative {
-                relative_tolerance: 1e-8,
-            },
             progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
+            ..bem::Options::default()
         };
         let added_mass = bem::generalized_added_mass(&model, &options)
             .map_err(|e| format!("{}: BEM: {e}", model.name))?;

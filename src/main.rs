@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 mod cli_example;
+mod cli_fmu;
 
 #[derive(Parser)]
 #[command(
@@ -28,6 +29,12 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Linear solver: `iterative` (GMRES, all modes together) or `lu` (dense LU, reference).
+        #[arg(long, value_enum, default_value_t = SolverChoice::Iterative)]
+        solver: SolverChoice,
+        /// Relative residual at which the iterative solver stops.
+        #[arg(long, default_value_t = 1e-8)]
+        tolerance: f64,
     },
     /// Generate a bundled example model.
     Example {
@@ -40,14 +47,37 @@ enum Command {
         #[arg(long, value_enum, default_value = "paper")]
         mesh: cli_example::MeshArg,
     },
+    /// Package a model as an FMI 2.0 co-simulation FMU.
+    Fmu(cli_fmu::FmuArgs),
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SolverChoice {
+    Iterative,
+    Lu,
+}
+
+impl SolverChoice {
+    fn with_tolerance(self, relative_tolerance: f64) -> wetmodes::bem::Solver {
+        match self {
+            SolverChoice::Iterative => wetmodes::bem::Solver::Iterative { relative_tolerance },
+            SolverChoice::Lu => wetmodes::bem::Solver::DenseLu,
+        }
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Analyze { model, json } => cli::analyze(&model, json),
+        Command::Analyze {
+            model,
+            json,
+            solver,
+            tolerance,
+        } => cli::analyze(&model, json, solver.with_tolerance(tolerance)),
         Command::Example { example } => cli_example::example(example),
         Command::PaperTables { mesh } => cli_example::paper_tables(mesh),
+        Command::Fmu(args) => cli_fmu::fmu(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,15 +4,18 @@
 //! - Stations are denser towards the ends: x = Lbp (u − c sin(2πu)/(2π)) for uniformly spaced u,
 //!   c = [`END_CLUSTERING`], so the end spacing is (1 − c)/(1 + c) of the midship spacing.
 //! - Girth points are equally spaced in a weighted arc length ds + λ|dα| (α the tangent angle,
-//!   λ = [`BILGE_CLUSTERING`]), which packs them into the bilge where the section turns.
+//!   λ = [`BILGE_CLUSTERING`], scaled down in proportion for bilge corners narrower than the
+//!   midship bilge radius), which packs them into the bilge where the section turns.
 //! - Keel nodes (first girth point) and every node of the end sections (stem and sternpost, where
 //!   the section closes onto the centreline plane) have y = 0.0 and are shared by both sides;
 //!   every other node has a starboard mirror with exactly negated y. Waterline nodes have
-//!   z = 0.0 exactly. No panel is degenerate, so there are no triangles.
+//!   z = 0.0 exactly. A quadrilateral that would be warped by more than
+//!   [`SPLIT_WARP_DEGREES`] (where the flat keel meets the stem and the sternpost) is written as
+//!   two triangles (degenerate quads, n4 == n3).
 //! - Panels are ordered so that (n2 − n1) × (n4 − n1) points out of the hull into the water.
 
 use super::hull::{self, LENGTH};
-use crate::model::Mesh;
+use crate::model::{Mesh, Panel};
 
 /// The clustering c of the stations towards the ends (0 = uniform).
 pub const END_CLUSTERING: f64 = 0.35;
@@ -23,7 +26,8 @@ pub const BILGE_CLUSTERING: f64 = 3.0;
 const SAMPLES: usize = 240;
 
 /// The panel counts of a mesh: `stations` panels along the length, `girth` panels around each
-/// half section (from the keel to the waterline); the mesh has 2 · stations · girth panels.
+/// half section (from the keel to the waterline); the mesh has 2 · stations · girth
+/// quadrilaterals, a few of them split into two triangles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Resolution {
     pub stations: usize,
@@ -98,7 +102,10 @@ fn girth_points(x: f64, draught: f64, girth: usize) -> Vec<(f64, f64)> {
         }
     }
     let points: Vec<(f64, f64)> = samples.iter().map(|&p| evaluate(&section, p)).collect();
-    // Cumulative weighted length: chord length plus λ times the turn of the tangent.
+    // Cumulative weighted length: chord length plus λ times the turn of the tangent, λ scaled
+    // down with the bilge corner where it is narrower than the midship bilge radius, so that
+    // the slender end sections are spaced by arc length like the stem and sternpost lines.
+    let clustering = BILGE_CLUSTERING * (section.corner_width() / hull::BILGE_RADIUS).min(1.0);
     let mut cumulative = vec![0.0; points.len()];
     let mut previous_angle: Option<f64> = None;
     for k in 1..points.len() {
@@ -108,7 +115,7 @@ fn girth_points(x: f64, draught: f64, girth: usize) -> Vec<(f64, f64)> {
         if ds > 1e-12 {
             let angle = dz.atan2(dy);
             if let Some(prev) = previous_angle {
-                weight += BILGE_CLUSTERING * (angle - prev).abs();
+                weight += clustering * (angle - prev).abs();
             }
             previous_angle = Some(angle);
         }
@@ -164,20 +171,68 @@ pub fn wetted_surface(draught: f64, resolution: Resolution) -> Mesh {
     for i in 0..last_station {
         for j in 0..girth {
             // Port: girth direction × length direction points outboard (+y, or −z on the bottom).
-            panels.push([
+            let quad = [
                 port[i][j],
                 port[i][j + 1],
                 port[i + 1][j + 1],
                 port[i + 1][j],
-            ]);
+            ];
+            push_panel(&mut panels, &nodes, quad);
             // Starboard: the mirror image, traversed the other way round.
-            panels.push([
+            let quad = [
                 starboard[i][j],
                 starboard[i + 1][j],
                 starboard[i + 1][j + 1],
                 starboard[i][j + 1],
-            ]);
+            ];
+            push_panel(&mut panels, &nodes, quad);
         }
     }
     Mesh { nodes, panels }
+}
+
+/// A quadrilateral whose triangles fold by more than this many degrees is split in two.
+pub const SPLIT_WARP_DEGREES: f64 = 15.0;
+
+/// Adds the quadrilateral, or, if it is warped by more than [`SPLIT_WARP_DEGREES`] (as where
+/// the flat keel meets the stem or sternpost), its two triangles (degenerate quads n4 == n3)
+/// split along the diagonal that folds less. The orientation is kept.
+fn push_panel(panels: &mut Vec<Panel>, nodes: &[[f64; 3]], quad: Panel) {
+    let [a, b, c, d] = quad;
+    let fold_ac = fold_degrees(nodes, [a, b, c], [a, c, d]);
+    let fold_bd = fold_degrees(nodes, [a, b, d], [b, c, d]);
+    if fold_ac.max(fold_bd) <= SPLIT_WARP_DEGREES {
+        panels.push(quad);
+    } else if fold_ac <= fold_bd {
+        panels.push([a, b, c, c]);
+        panels.push([a, c, d, d]);
+    } else {
+        panels.push([a, b, d, d]);
+        panels.push([b, c, d, d]);
+    }
+}
+
+/// The angle in degrees between the normals of two triangles.
+fn fold_degrees(nodes: &[[f64; 3]], first: [usize; 3], second: [usize; 3]) -> f64 {
+    let normal = |t: [usize; 3]| {
+        let [p, q, r] = t.map(|n| nodes[n]);
+        let (u, v) = (
+            [q[0] - p[0], q[1] - p[1], q[2] - p[2]],
+            [r[0] - p[0], r[1] - p[1], r[2] - p[2]],
+        );
+        [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ]
+    };
+    let (m, n) = (normal(first), normal(second));
+    let dot = m[0] * n[0] + m[1] * n[1] + m[2] * n[2];
+    let cross = [
+        m[1] * n[2] - m[2] * n[1],
+        m[2] * n[0] - m[0] * n[2],
+        m[0] * n[1] - m[1] * n[0],
+    ];
+    let sine = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
+    sine.atan2(dot).to_degrees()
 }
