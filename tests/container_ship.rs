@@ -48,8 +48,8 @@ fn block_coefficient_is_a_container_ships() {
 }
 
 /// The five dry frequencies within 3 % of the paper's Tables 3 and 4, both conditions. Beam
-/// convergence (full load, 30 / 60 / 120 elements): 1.1351 / 1.1375 / 1.1377, 1.3290 / 1.3307 /
-/// 1.3307, 1.4868 / 1.4877 / 1.4878, 2.4796 / 2.4827 / 2.4827, 2.6889 / 2.6846 / 2.6828 Hz, so
+/// convergence (full load, 30 / 60 / 120 elements): 1.1351 / 1.1375 / 1.1377, 1.3291 / 1.3308 /
+/// 1.3308, 1.4868 / 1.4877 / 1.4878, 2.4796 / 2.4826 / 2.4826, 2.6889 / 2.6847 / 2.6828 Hz, so
 /// the 60 elements used are within 0.07 % of converged; the largest deviations from the paper
 /// are +2.6 % (ballast 1st lateral mode) and −2.5 % (full-load 3rd lateral mode).
 #[test]

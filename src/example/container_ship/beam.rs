@@ -53,21 +53,29 @@ pub struct Structure {
     pub shear_centre_height: f64,
 }
 
-/// Young's modulus of steel in Pa, for the section properties quoted in the documentation.
+/// Young's modulus of steel in Pa.
 pub const YOUNGS_MODULUS: f64 = 2.06e11;
 /// Shear modulus of steel in Pa.
 pub const SHEAR_MODULUS: f64 = 0.79e11;
 
-/// The hull girder of the container ship, one structure for both loading conditions.
-/// Tuned (see the crate documentation of `container_ship`) so that the first five flexible dry
-/// modes of both conditions are within 3 % of the paper's Tables 3 and 4.
+/// The hull girder of the container ship, one structure for both loading conditions, midship
+/// values (see [`taper`] for the distribution along the length).
+///
+/// Tuned (minimax of the log frequency errors, Nelder–Mead) so that the first five flexible dry
+/// modes of both conditions are within 3 % of the paper's Tables 3 and 4 with the mass
+/// distributions of `loading`. I_v = 120.6 m⁴ and I_h = 144.6 m⁴ are ordinary for a 28 m beam
+/// ship; the vertical shear area 0.52 m² is a low, effective value: it brings the ratio of the
+/// 3-node to the 2-node frequency down to the paper's 2.0, which the paper's FE model gets from
+/// more than a beam's shear flexibility. The open section's St Venant constant J = 60.9 m⁴
+/// (closed double bottom and wing tanks), warping constant I_w = 35 820 m⁶ and a shear centre
+/// 16.3 m below the keel couple horizontal bending and torsion strongly.
 pub const HULL_GIRDER: Structure = Structure {
-    vertical_bending: 2.484e13,
-    vertical_shear: 4.124e10,
-    horizontal_bending: 2.979e13,
-    horizontal_shear: 3.724e11,
-    torsion: 4.811e12,
-    warping: 7.379e15,
+    vertical_bending: YOUNGS_MODULUS * 120.6,
+    vertical_shear: SHEAR_MODULUS * 0.522,
+    horizontal_bending: YOUNGS_MODULUS * 144.6,
+    horizontal_shear: SHEAR_MODULUS * 4.714,
+    torsion: SHEAR_MODULUS * 60.9,
+    warping: YOUNGS_MODULUS * 35_820.0,
     neutral_axis_height: 7.2,
     shear_centre_height: -16.3,
 };

@@ -180,7 +180,7 @@ mod tests {
         let s = section(0.5 * LENGTH);
         assert_eq!(s.half_breadth, 0.5 * BREADTH);
         assert!((s.corner_width() - BILGE_RADIUS).abs() < 1e-12);
-        // Area of a B×T box less the four... two bilge corners (1 − π/4) R².
+        // Area of a B×T box less the two bilge corners (1 − π/4) R² each.
         let exact =
             BREADTH * 10.0 - 2.0 * (1.0 - std::f64::consts::FRAC_PI_4) * BILGE_RADIUS.powi(2);
         assert!((s.area(10.0) - exact).abs() < 1e-9 * exact);
