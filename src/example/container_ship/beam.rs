@@ -158,8 +158,8 @@ pub struct BeamMode {
     pub family: Family,
     /// Natural frequency in Hz.
     pub frequency_hz: f64,
-    /// Generalized mass xᵀ M x in kg·m² (the shapes are dimensionless per unit principal
-    /// coordinate... in m per unit p, so a_r is in kg·m²).
+    /// Generalized mass xᵀ M x in kg·m² (displacements in m per unit of the dimensionless
+    /// principal coordinate p).
     pub generalized_mass: f64,
     /// The degrees of freedom of its family, node by node.
     pub dofs: DVector<f64>,
