@@ -248,17 +248,23 @@ fn nodal_displacements_follow_the_beam_kinematics() {
     }
 }
 
-/// The generated model passes the model validation (generate calls Model::new) and is the same
-/// bytes every time.
+/// The generated model passes the model validation (generate calls Model::new) at every mesh
+/// density and is the same bytes every time; the beam carries the condition's whole weight.
 #[test]
 fn generation_is_valid_and_deterministic() {
     for condition in Condition::ALL {
+        for density in MeshDensity::ALL {
+            let model = generate(condition, density).unwrap();
+            assert_eq!(model.mode_count(), 12);
+            assert_eq!(model.fluid.free_surface_z, Some(0.0));
+        }
         let a = generate(condition, MeshDensity::Coarse).unwrap().to_json();
         let b = generate(condition, MeshDensity::Coarse).unwrap().to_json();
         assert_eq!(a, b);
         let read = wetmodes::model::Model::from_json(&a, "round trip").unwrap();
         assert_eq!(read.mode_count(), 12);
-        assert_eq!(read.fluid.free_surface_z, Some(0.0));
+        let beam_mass = container_ship::beam(condition).total_mass();
+        assert!((beam_mass / condition.total_mass() - 1.0).abs() < 1e-12);
     }
 }
 
