@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cli;
+mod cli_example;
 mod cli_fmu;
 
 #[derive(Parser)]
@@ -35,6 +36,17 @@ enum Command {
         #[arg(long, default_value_t = 1e-8)]
         tolerance: f64,
     },
+    /// Generate a bundled example model.
+    Example {
+        #[command(subcommand)]
+        example: cli_example::Example,
+    },
+    /// Compare the container ship's dry and wet frequencies with the paper's Tables 3 and 4.
+    PaperTables {
+        /// The wetted-surface mesh density.
+        #[arg(long, value_enum, default_value = "paper")]
+        mesh: cli_example::MeshArg,
+    },
     /// Package a model as an FMI 2.0 co-simulation FMU.
     Fmu(cli_fmu::FmuArgs),
 }
@@ -63,6 +75,8 @@ fn main() -> ExitCode {
             solver,
             tolerance,
         } => cli::analyze(&model, json, solver.with_tolerance(tolerance)),
+        Command::Example { example } => cli_example::example(example),
+        Command::PaperTables { mesh } => cli_example::paper_tables(mesh),
         Command::Fmu(args) => cli_fmu::fmu(&args),
     };
     match result {
