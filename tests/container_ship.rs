@@ -261,8 +261,9 @@ fn generation_is_valid_and_deterministic() {
         let a = generate(condition, MeshDensity::Coarse).unwrap().to_json();
         let b = generate(condition, MeshDensity::Coarse).unwrap().to_json();
         assert_eq!(a, b);
+        // Read back, the model is bit for bit the one written (serde_json's float_roundtrip).
         let read = wetmodes::model::Model::from_json(&a, "round trip").unwrap();
-        assert_eq!(read.mode_count(), 12);
+        assert_eq!(read.to_json(), a);
         let beam_mass = container_ship::beam(condition).total_mass();
         assert!((beam_mass / condition.total_mass() - 1.0).abs() < 1e-12);
     }
