@@ -679,3 +679,24 @@ fn value_references_and_variables_correspond_one_to_one() {
         assert_eq!(layout.variable(layout.len() as u32), None);
     }
 }
+
+/// Parameters set in initialization mode take effect there: A(ρ) = (ρ/ρ_model)·A(ρ_model) and
+/// the wet frequencies follow, before fmi2ExitInitializationMode.
+#[test]
+fn parameters_set_in_initialization_mode_update_the_calculated_parameters() {
+    let fixture = Fixture::hemisphere("initmode");
+    let c = instantiate(&fixture, &fixture.guid, new_log());
+    // SAFETY: c is live until freed.
+    unsafe {
+        assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
+        let a_model = get(c, &[Variable::AddedMass(0, 0), Variable::AddedMass(1, 1)]);
+        let w_model = get(c, &[Variable::WetFrequency(0)])[0];
+        assert_eq!(set(c, &[Variable::Rho], &[2050.0]), Status::Ok);
+        let a_double = get(c, &[Variable::AddedMass(0, 0), Variable::AddedMass(1, 1)]);
+        assert_eq!(a_double, vec![2.0 * a_model[0], 2.0 * a_model[1]]);
+        assert!(get(c, &[Variable::WetFrequency(0)])[0] < w_model);
+        assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
+        assert_eq!(get(c, &[Variable::Rho]), vec![2050.0]);
+        fmi2FreeInstance(c);
+    }
+}
