@@ -76,3 +76,25 @@ fn an_asymmetric_mesh_falls_back_to_the_full_system() {
     let a = solve(&model(mesh, Some(0.0), shapes), Solver::DenseLu);
     assert!(!a.symmetry_used);
 }
+
+/// The container ship's hull has triangles written with different repeated nodes on the two
+/// sides ([0, 1, 36, 36] mirrors to [0, 37, 1, 1]); they are mirror images all the same.
+#[test]
+fn a_hull_with_triangles_is_found_symmetric() {
+    use wetmodes::example::container_ship::{Condition, MeshDensity, generate};
+    let model = generate(Condition::Ballast, MeshDensity::Coarse).unwrap();
+    assert!(
+        model.mesh.panels.iter().any(Mesh::is_triangle),
+        "the test needs triangles"
+    );
+    let half = solve_with(&model, Solver::DenseLu, true);
+    let full = solve_with(&model, Solver::DenseLu, false);
+    assert!(half.symmetry_used);
+    // Measured 4.1e-8, not round-off as for the analytic bodies: at the sternpost the hull has
+    // nodes 1.6 mm apart facing each other across the centre plane, and the half problem
+    // integrates those near-singular panel pairs from the other side (the mirror image of the
+    // collocation point over the mirror panel), so the difference is the near-singular
+    // quadrature error there.
+    let difference = (&half.matrix - &full.matrix).norm() / full.matrix.norm();
+    assert!(difference < 1e-6, "A differs by {difference:e}");
+}

@@ -42,9 +42,23 @@ pub(crate) fn detect(mesh: &Mesh) -> Option<Mirror> {
         }
         node.push(j);
     }
+    // A panel keyed by its nodes in ascending order. A triangle repeats one of its nodes, and
+    // which one depends on how it was written ([a, b, c, c] or [c, a, b, b]), so it is keyed by
+    // its three distinct nodes with the largest repeated.
     let sorted = |panel: [usize; 4]| {
         let mut p = panel;
         p.sort_unstable();
+        if p[1] == p[0] || p[2] == p[1] || p[3] == p[2] {
+            let [a, b, c, d] = p;
+            let (lo, mid, hi) = if a == b {
+                (a, c, d)
+            } else if b == c {
+                (a, b, d)
+            } else {
+                (a, b, c)
+            };
+            p = [lo, mid, hi, hi];
+        }
         p
     };
     let panels: HashSet<[usize; 4]> = mesh.panels.iter().map(|&p| sorted(p)).collect();
