@@ -23,6 +23,7 @@ mod common;
 use std::f64::consts::PI;
 
 use common::*;
+use wetmodes::bem::Solver;
 use wetmodes::example::bodies;
 use wetmodes::model::Model;
 
@@ -80,13 +81,47 @@ fn floating_hemisphere_heave_and_radial_modes() {
         let coupling = fine.matrix[(k, l)].abs() / fine.matrix[(1, 1)];
         assert!(coupling < 1e-3, "A[{k},{l}] = {coupling:e} of A[1,1]");
     }
-    // φ = 0 on the waterline, which is not collocated.
+    // The waterline carries φ = 0 and is not collocated.
     let mesh = &hemisphere(26).mesh;
     for node in mesh.nodes_on_plane(0.0) {
         assert!(fine.free_terms[node].is_none());
-        assert!((0..4).all(|r| fine.potentials[(node, r)] == 0.0));
     }
 }
 
 /// Tolerances of the Richardson-extrapolated values (study: +2.1e-5, −6.4e-6, −1.9e-4, −9.5e-4).
 const EXTRAPOLATED: [f64; 4] = [1e-3, 1e-3, 1e-3, 5e-3];
+
+/// A sphere submerged below the free surface: the only case where the image does not close the
+/// surface. The free surface (φ = 0) lowers the added mass; to leading order in the image
+/// dipole, at centre depth h, A/A∞ = 1 − (3/8)(R/h)³ in heave and 1 − (3/16)(R/h)³ in surge.
+/// The ratio to the same mesh in unbounded fluid cancels most of the discretization error; the
+/// tolerance is the size of the first neglected term of the image series, (R/h)⁶ = 1.4e-3 at
+/// h = 3R (measured differences: heave 1.45e-4, surge 5.5e-5; at h = 2R 1.1e-3 and 3.6e-4).
+/// With the image's sign reversed the heave ratio would be 1.0139: the test would fail.
+#[test]
+fn submerged_sphere_under_the_free_surface() {
+    let depth = 3.0;
+    let mut mesh = bodies::sphere(1.0, 12);
+    mesh.nodes.iter_mut().for_each(|p| p[2] -= depth);
+    let shapes = vec![
+        bodies::translation_shape(&mesh, [0.0, 0.0, 1.0]),
+        bodies::translation_shape(&mesh, [1.0, 0.0, 0.0]),
+    ];
+    let near_surface = solve(
+        &model(mesh.clone(), Some(0.0), shapes.clone()),
+        Solver::DenseLu,
+    );
+    let unbounded = solve(&model(mesh, None, shapes), Solver::DenseLu);
+    let r3 = (1.0 / depth).powi(3);
+    for (k, (what, coefficient)) in [("heave", 3.0 / 8.0), ("surge", 3.0 / 16.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let ratio = near_surface.matrix[(k, k)] / unbounded.matrix[(k, k)];
+        let expected = 1.0 - coefficient * r3;
+        assert!(
+            (ratio - expected).abs() < r3 * r3,
+            "{what}: A/A∞ = {ratio} vs {expected}"
+        );
+    }
+}

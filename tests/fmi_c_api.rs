@@ -203,7 +203,9 @@ fn whole_life_cycle_obeys_the_equations_of_motion() {
             wet[0] < dry[0] && wet[1] < dry[1],
             "the fluid lowers the frequencies"
         );
-        assert_eq!(get(c, &[Variable::P(0)]), vec![0.01]);
+        // p_start, through the transformation to wet modes and back: equal to rounding.
+        let p0 = get(c, &[Variable::P(0)])[0];
+        assert!((p0 - 0.01).abs() <= 4.0 * f64::EPSILON * 0.01, "p = {p0}");
         assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
 
         let force = [Variable::Force(0), Variable::Force(1)];

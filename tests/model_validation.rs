@@ -435,3 +435,44 @@ fn analytic_bodies_pass_validation() {
         bodies::box_barge(4.0, 2.0, 1.0, [4, 2, 2], true),
     );
 }
+
+/// Two boxes, the second numbered the wrong way round: the total volume is positive, but that
+/// piece's normals point into its body.
+#[test]
+fn normals_pointing_into_one_of_two_bodies() {
+    let mut mesh = cube();
+    let second = cube();
+    let offset = mesh.nodes.len();
+    mesh.nodes.extend(
+        second
+            .nodes
+            .iter()
+            .map(|p| [p[0] * 0.5 + 3.0, p[1] * 0.5, p[2] * 0.5]),
+    );
+    mesh.panels.extend(second.panels.iter().map(|panel| {
+        let mut reversed = panel.map(|n| n + offset);
+        reversed.reverse();
+        reversed
+    }));
+    let modes = vec![heave(&mesh)];
+    assert_contains(
+        &rejected(unbounded(), mesh, modes),
+        "the panel normals of the piece of the surface that holds panel 6 point into the body",
+    );
+}
+
+/// The BEM validates its input itself: a model changed by hand after validation is an error,
+/// not an index out of bounds.
+#[test]
+fn the_bem_rejects_a_model_changed_after_validation() {
+    let mesh = floating_box();
+    let mut model = build(floating(), mesh.clone(), vec![heave(&mesh)]).unwrap();
+    model.modes[0].shape.truncate(3);
+    let error = wetmodes::bem::generalized_added_mass(&model, &Default::default()).unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("has 3 shape vectors for 8 nodes"),
+        "{error}"
+    );
+}

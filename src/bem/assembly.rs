@@ -42,8 +42,12 @@ const FAR_RATIO: f64 = 4.0;
 /// 5 digits. The quadrature is thus ~1e-7 of A, far below the discretization error. On the
 /// sphere, 4 × 4 on every element with subdivision below 4 sizes changes no printed digit.
 const NEAR_RATIO: f64 = 2.0;
-/// Subdivision levels at most (a piece is then 1/256 of the element).
-const MAX_DEPTH: usize = 8;
+/// Subdivision levels at most (a piece is then 2⁻⁴⁰ of the element). Subdivision also stops
+/// once a piece is smaller than the mesh's length tolerance. Only the few pieces next to the
+/// source are refined, so a deep level costs ~3 × 16 samples. (8 levels were not enough for a
+/// node 1e-5 element sizes below the waterline, whose image then sits next to a sliver panel:
+/// its free term came out 0.58 instead of the geometric 0.56.)
+const MAX_DEPTH: usize = 40;
 /// Rows assembled together in one sweep over the elements.
 const ROW_BLOCK: usize = 32;
 /// Gauss points per direction of each Duffy triangle for the element that holds the node.
@@ -111,6 +115,8 @@ pub(crate) struct Discretization<'a> {
     duffy: [Vec<Point>; 4],
     /// The elements that hold each node, with the corner the node is at.
     node_elements: Vec<Vec<(usize, usize)>>,
+    /// [`Mesh::length_tolerance`]: pieces of elements smaller than this are not subdivided.
+    length_tolerance: f64,
 }
 
 impl<'a> Discretization<'a> {
@@ -153,6 +159,7 @@ impl<'a> Discretization<'a> {
             near_rule,
             duffy,
             node_elements,
+            length_tolerance: mesh.length_tolerance(),
         }
     }
 }
@@ -259,7 +266,10 @@ fn subdivide(
     row: &mut Row,
 ) {
     let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
-    if depth == MAX_DEPTH || distance(y, center) >= NEAR_RATIO * h * e.size {
+    if depth == MAX_DEPTH
+        || h * e.size <= disc.length_tolerance
+        || distance(y, center) >= NEAR_RATIO * h * e.size
+    {
         let samples = Samples::new(e, e.samples(&disc.near_rule, s0, t0, h), disc.modes);
         row.add(e.nodes, &samples, y, sign);
         return;

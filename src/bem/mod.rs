@@ -1,6 +1,6 @@
 //! Boundary element method for the generalized added mass at infinite frequency.
 //!
-//! For each dry mode r the velocity potential φ_r (per unit ṗ_r, in m²/s) solves the exterior
+//! For each dry mode r the velocity potential φ_r (per unit ṗ_r, in m²) solves the exterior
 //! Neumann problem ∇²φ_r = 0 in the fluid, ∂φ_r/∂n = u_r·n on the wetted surface S (n out of the
 //! body into the fluid), φ_r = 0 on the free surface (infinite-frequency limit, by the method of
 //! images), φ_r → 0 far away. The boundary integral equation is collocated at the mesh nodes on
@@ -79,7 +79,7 @@ pub struct AddedMass {
     /// ‖A − Aᵀ‖_F / ‖A‖_F of the matrix before symmetrization: a check on the discretization.
     pub asymmetry: f64,
     pub timings: Timings,
-    /// The velocity potential φ_r at every node per unit ṗ_r, in m²/s: nodes × modes
+    /// The velocity potential φ_r at every node per unit ṗ_r, in m²: nodes × modes
     /// (0 at nodes on the free surface).
     pub potentials: DMatrix<f64>,
     /// The free term c(ξ) of the integral equation at every node (the fluid's share of a small
@@ -114,17 +114,13 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
             progress(message);
         }
     };
+    // The fields of a Model are public; a model changed by hand must not index out of bounds
+    // here (validation of a 10 000-panel mesh takes ~10 ms).
+    model
+        .validate(&format!("model \"{}\"", model.name))
+        .map_err(|e| BemError(e.to_string()))?;
     let mesh = &model.mesh;
     let modes = &model.modes;
-    if modes.is_empty() {
-        return Err(BemError(format!(
-            "model \"{}\" has no dry modes",
-            model.name
-        )));
-    }
-    if mesh.panels.is_empty() {
-        return Err(BemError(format!("model \"{}\" has no panels", model.name)));
-    }
     if let Solver::Iterative { relative_tolerance } = options.solver {
         if !(relative_tolerance > 0.0 && relative_tolerance < 1.0) {
             return Err(BemError(format!(

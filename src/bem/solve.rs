@@ -63,6 +63,11 @@ pub(crate) fn gmres(
         let mut columns: Vec<(usize, Column)> = Vec::new();
         for (j, &target) in targets.iter().enumerate() {
             let beta = residual.col(j).norm_l2();
+            if !beta.is_finite() {
+                return Err(BemError(
+                    "GMRES: non-finite residual (singular collocation system)".to_string(),
+                ));
+            }
             if beta <= target {
                 continue;
             }
@@ -131,11 +136,14 @@ pub(crate) fn gmres(
                 }
                 let (a0, a1) = (h[step], h[step + 1]);
                 let rho = a0.hypot(a1);
-                let (cs, sn) = if rho == 0.0 {
-                    (1.0, 0.0)
-                } else {
-                    (a0 / rho, a1 / rho)
-                };
+                if !(rho.is_finite() && rho > 0.0) {
+                    return Err(BemError(
+                        "GMRES: breakdown with a zero or non-finite Hessenberg entry (singular \
+                         collocation system)"
+                            .to_string(),
+                    ));
+                }
+                let (cs, sn) = (a0 / rho, a1 / rho);
                 h[step] = rho;
                 h.truncate(step + 1);
                 col.rotations.push((cs, sn));

@@ -4,9 +4,10 @@
 //! Units are SI throughout: lengths in m, density in kg/m³, frequencies in Hz, generalized masses
 //! in kg·m² (mode shapes are scaled so that the principal coordinates p are dimensionless).
 //!
-//! A [`Model`] can only be obtained through [`Model::from_json`], [`Model::from_file`] or
-//! [`Model::new`], all of which validate it, so code downstream (BEM, wet analysis, FMU) may rely
-//! on every invariant checked in [`validate`].
+//! [`Model::from_json`], [`Model::from_file`] and [`Model::new`] validate what they build. The
+//! fields are public to read; code that builds or changes a model by hand calls
+//! [`Model::validate`] before using it, and the BEM validates its input again itself, so no
+//! invariant it relies on (shape counts, node indices) can be broken unnoticed.
 
 mod mesh;
 mod modes;
@@ -104,11 +105,17 @@ impl Model {
             mesh,
             modes,
         };
-        validate::validate(&model).map_err(|message| ModelError {
+        model.validate(source)?;
+        Ok(model)
+    }
+
+    /// Checks every invariant of a model (see the module `validate`); `source` names it in the
+    /// error.
+    pub fn validate(&self, source: &str) -> Result<(), ModelError> {
+        validate::validate(self).map_err(|message| ModelError {
             source: source.to_string(),
             message,
-        })?;
-        Ok(model)
+        })
     }
 
     /// Parses and validates a model from JSON text. `source` names it in error messages.

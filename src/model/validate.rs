@@ -232,51 +232,94 @@ fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
     Ok(())
 }
 
-/// The volume enclosed by the surface (closed by the free-surface plane if there is one),
-/// V = ∫ (z − z₀) n_z dS by the divergence theorem with z₀ on the lid, is positive when the
-/// normals point out of the body into the fluid.
+/// The volume enclosed by each connected piece of the surface (closed by the free-surface plane
+/// if there is one), V = ∫ (z − z₀) n_z dS by the divergence theorem with z₀ on the lid, is
+/// positive when its normals point out of the body into the fluid. Each piece is checked on its
+/// own: two hulls, one of them numbered the wrong way round, would pass a check of the total.
 fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
     let z0 = free_surface_z.unwrap_or(0.0);
-    let volume = enclosed_volume(mesh, z0);
-    if volume <= 0.0 {
-        return Err(format!(
-            "the panel normals point into the body (the volume enclosed by the panels as \
-             oriented is {volume:.6e} m³): number each panel's nodes the other way round, so that \
-             (n2 − n1) × (n4 − n1) points into the fluid"
-        ));
+    let pieces = connected_pieces(mesh);
+    let count = pieces.iter().max().map_or(0, |&p| p + 1);
+    let mut volumes = vec![0.0; count];
+    for (panel, &piece) in pieces.iter().enumerate() {
+        volumes[piece] += panel_volume(mesh, panel, z0);
+    }
+    for (piece, &volume) in volumes.iter().enumerate() {
+        if volume <= 0.0 {
+            let first = pieces.iter().position(|&p| p == piece).unwrap_or(0);
+            let which = if count > 1 {
+                format!("of the piece of the surface that holds panel {first} ")
+            } else {
+                String::new()
+            };
+            return Err(format!(
+                "the panel normals {which}point into the body (the volume enclosed by its panels \
+                 as oriented is {volume:.6e} m³): number each panel's nodes the other way round, \
+                 so that (n2 − n1) × (n4 − n1) points into the fluid"
+            ));
+        }
     }
     Ok(())
 }
 
-/// ∫ (z − z₀) n_z dS over the bilinear panels, by 2×2 Gauss quadrature (exact for bilinear
-/// geometry, whose integrand is a polynomial of degree 3 in each parameter).
-pub(crate) fn enclosed_volume(mesh: &Mesh, z0: f64) -> f64 {
-    let g = 1.0 / 3f64.sqrt();
-    let mut volume = 0.0;
-    for p in 0..mesh.panels.len() {
-        let x = mesh.corners(p);
-        for (s, t) in [(-g, -g), (g, -g), (g, g), (-g, g)] {
-            let n = [
-                0.25 * (1.0 - s) * (1.0 - t),
-                0.25 * (1.0 + s) * (1.0 - t),
-                0.25 * (1.0 + s) * (1.0 + t),
-                0.25 * (1.0 - s) * (1.0 + t),
-            ];
-            let ds = [-(1.0 - t), 1.0 - t, 1.0 + t, -(1.0 + t)].map(|v| 0.25 * v);
-            let dt = [-(1.0 - s), -(1.0 + s), 1.0 + s, 1.0 - s].map(|v| 0.25 * v);
-            let mut pos = [0.0; 3];
-            let mut xs = [0.0; 3];
-            let mut xt = [0.0; 3];
-            for i in 0..4 {
-                for k in 0..3 {
-                    pos[k] += n[i] * x[i][k];
-                    xs[k] += ds[i] * x[i][k];
-                    xt[k] += dt[i] * x[i][k];
-                }
-            }
-            // Weight 1 per point; the Jacobian-scaled normal is xs × xt.
-            volume += (pos[2] - z0) * cross(xs, xt)[2];
+/// The edge-connected piece of every panel, numbered 0, 1, … in order of first panel.
+fn connected_pieces(mesh: &Mesh) -> Vec<usize> {
+    // Union–find over panels that share an edge.
+    let mut parent: Vec<usize> = (0..mesh.panels.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
         }
+        i
+    }
+    let mut first_on_edge: HashMap<(usize, usize), usize> = HashMap::new();
+    for (p, panel) in mesh.panels.iter().enumerate() {
+        let corners = if Mesh::is_triangle(panel) { 3 } else { 4 };
+        for i in 0..corners {
+            let (a, b) = (panel[i], panel[(i + 1) % corners]);
+            let q = *first_on_edge.entry((a.min(b), a.max(b))).or_insert(p);
+            let (rp, rq) = (root(&mut parent, p), root(&mut parent, q));
+            parent[rp.max(rq)] = rp.min(rq);
+        }
+    }
+    let mut label = HashMap::new();
+    (0..mesh.panels.len())
+        .map(|p| {
+            let r = root(&mut parent, p);
+            let next = label.len();
+            *label.entry(r).or_insert(next)
+        })
+        .collect()
+}
+
+/// One panel's share ∫ (z − z₀) n_z dS of the enclosed volume, by 2×2 Gauss quadrature (exact
+/// for bilinear geometry, whose integrand is a polynomial of degree 3 in each parameter).
+fn panel_volume(mesh: &Mesh, panel: usize, z0: f64) -> f64 {
+    let g = 1.0 / 3f64.sqrt();
+    let x = mesh.corners(panel);
+    let mut volume = 0.0;
+    for (s, t) in [(-g, -g), (g, -g), (g, g), (-g, g)] {
+        let n = [
+            0.25 * (1.0 - s) * (1.0 - t),
+            0.25 * (1.0 + s) * (1.0 - t),
+            0.25 * (1.0 + s) * (1.0 + t),
+            0.25 * (1.0 - s) * (1.0 + t),
+        ];
+        let ds = [-(1.0 - t), 1.0 - t, 1.0 + t, -(1.0 + t)].map(|v| 0.25 * v);
+        let dt = [-(1.0 - s), -(1.0 + s), 1.0 + s, 1.0 - s].map(|v| 0.25 * v);
+        let mut pos = [0.0; 3];
+        let mut xs = [0.0; 3];
+        let mut xt = [0.0; 3];
+        for i in 0..4 {
+            for k in 0..3 {
+                pos[k] += n[i] * x[i][k];
+                xs[k] += ds[i] * x[i][k];
+                xt[k] += dt[i] * x[i][k];
+            }
+        }
+        // Weight 1 per point; the Jacobian-scaled normal is xs × xt.
+        volume += (pos[2] - z0) * cross(xs, xt)[2];
     }
     volume
 }

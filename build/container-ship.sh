@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The main job on the bundled example (README's first command): builds wetmodes, packages the
+# 171 m container ship of the reference paper in full load and in ballast as two FMI 2.0
+# co-simulation FMUs in out/, then computes the added mass with the BEM for both loading
+# conditions and prints the dry and wet frequencies beside the paper's Tables 3 and 4.
+# MESH=coarse|medium|paper (default paper, ~11 000 panels) picks the wetted-surface mesh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash build/package-example.sh
+echo
+target/release/wetmodes paper-tables --mesh "${MESH:-paper}"
