@@ -12,6 +12,7 @@ pub mod bem;
 pub mod dynamics;
 pub mod example;
 pub mod fmi;
+mod geometry;
 pub mod model;
 pub mod packaging;
 pub mod wet;

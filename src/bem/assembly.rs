@@ -25,9 +25,10 @@ use rayon::prelude::*;
 use crate::model::{DryMode, Mesh};
 
 use super::BemError;
-use super::element::{Element, Sample, distance, dot};
+use super::element::{Element, Sample};
 use super::kernel::{INV_4PI, Image};
 use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
+use crate::geometry::{distance, dot};
 
 /// Elements farther than this many element sizes from the source point use the 2 × 2 rule.
 /// (A one-point rule beyond 20 sizes was measured: it moved A by up to 6e-5 relative at 4 800

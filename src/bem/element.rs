@@ -4,6 +4,7 @@
 //! functions are then exactly the linear (barycentric) ones of the flat triangle, and its
 //! Jacobian vanishes on that edge.
 
+use crate::geometry::{cross, distance};
 use crate::model::Mesh;
 
 use super::quadrature::Point;
@@ -100,20 +101,4 @@ impl Element {
             .map(|p| self.sample(s0 + h * p.s, t0 + h * p.t, h * h * p.weight))
             .collect()
     }
-}
-
-pub(crate) fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-}
-
-pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }

@@ -5,6 +5,7 @@
 use std::collections::HashMap;
 
 use super::{Model, mesh::Mesh};
+use crate::geometry::{angle_degrees, cross, distance, dot, norm, sub};
 
 /// A panel whose two triangles (split along a diagonal) meet at more than this angle is
 /// "strongly warped": a bilinear element then no longer describes the surface it stands for.
@@ -372,33 +373,4 @@ fn check_modes(model: &Model) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
-
-fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
-    norm(sub(a, b))
-}
-
-fn angle_degrees(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let c = dot(a, b) / (norm(a) * norm(b));
-    c.clamp(-1.0, 1.0).acos().to_degrees()
 }
