@@ -76,13 +76,15 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
         added.asymmetry
     );
     println!();
-    let name_width = model
-        .modes
+    let labels: Vec<String> = (0..m)
+        .map(|r| format!("{} {}", r + 1, model.modes[r].name))
+        .collect();
+    let name_width = labels
         .iter()
-        .map(|m| m.name.len())
+        .map(|l| l.chars().count())
         .max()
-        .unwrap_or(4)
-        .max(14);
+        .unwrap_or(0)
+        .max("dominant dry mode".len());
     println!(
         "{:>4}  {:>9}  {:>9}  {:>7}  {:<name_width$}  {:>5}",
         "wet", "dry Hz", "wet Hz", "wet/dry", "dominant dry mode", "share"
@@ -100,7 +102,7 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
             j + 1,
             dry,
             wet.frequencies_hz[j],
-            format!("{} {}", d.dry_mode + 1, model.modes[d.dry_mode].name),
+            labels[d.dry_mode],
             100.0 * d.share
         );
     }
