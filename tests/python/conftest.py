@@ -2,7 +2,8 @@
 
 The barge (20 m x 6 m x 3 m draught, 8 x 3 x 2 panels per face: 88 panels) keeps the BEM in
 fmi2EnterInitializationMode well under a second, so the whole suite runs in seconds.
-The FMU is built from the debug (opt-level 2) library and binary of this worktree.
+The FMU is built from the release library and binary (what users package), so the suite needs
+no second build profile.
 """
 
 import json
@@ -14,7 +15,7 @@ import subprocess
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-TARGET = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug"
+TARGET = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release"
 
 LENGTH, BREADTH, DRAUGHT = 20.0, 6.0, 3.0
 DIVISIONS = (8, 3, 2)
@@ -72,7 +73,7 @@ def barge_model():
 
 @pytest.fixture(scope="session")
 def fmu_path(tmp_path_factory):
-    subprocess.run(["cargo", "build", "--quiet", "--lib", "--bin", "wetmodes"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--lib", "--bin", "wetmodes"], cwd=ROOT, check=True)
     folder = tmp_path_factory.mktemp("fmu")
     model = folder / "barge.json"
     model.write_text(json.dumps(barge_model()))
