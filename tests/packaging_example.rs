@@ -1,11 +1,12 @@
 //! The checked-in modelDescription/*.xml of the bundled container ship are what the packager
-//! generates now (regenerate with `build/package-example.sh --update-model-description`).
+//! generates now (regenerate with `build/package-example.sh --update-model-description`), and the
+//! FMU bundles exactly what the generator writes, deflated.
 
 use std::path::Path;
 use std::process::Command;
 
 use wetmodes::model::Model;
-use wetmodes::packaging::model_description;
+use wetmodes::packaging::{model_description, write_fmu};
 
 #[test]
 fn checked_in_model_descriptions_are_up_to_date() {
@@ -42,6 +43,27 @@ fn checked_in_model_descriptions_are_up_to_date() {
             generated == checked_in,
             "{} is out of date: run build/package-example.sh --update-model-description",
             file.display()
+        );
+
+        // What the FMU bundles is the generator's output, byte for byte, compressed.
+        let library = dir.join("libstand-in.so");
+        std::fs::write(&library, b"stand-in for the shared library").unwrap();
+        let fmu = dir.join(format!("{id}.fmu"));
+        write_fmu(&json, &fmu, &id, &library).unwrap();
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+        let mut entry = archive.by_name("resources/model.json").unwrap();
+        assert_eq!(entry.compression(), zip::CompressionMethod::Deflated);
+        assert!(
+            entry.compressed_size() * 3 < entry.size(),
+            "{id}: {} bytes deflated to {}",
+            entry.size(),
+            entry.compressed_size()
+        );
+        let mut bundled = Vec::new();
+        std::io::Read::read_to_end(&mut entry, &mut bundled).unwrap();
+        assert!(
+            bundled == bytes,
+            "{id}: the bundled model differs from the generated one"
         );
     }
     let _ = std::fs::remove_dir_all(dir);
