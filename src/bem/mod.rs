@@ -138,7 +138,14 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     }
     let m = modes.len();
     let mirror = if options.use_symmetry {
-        symmetry::detect(mesh)
+        let mirror = symmetry::detect(mesh);
+        if mirror.is_none() {
+            say(
+                "BEM: the mesh is not its own mirror image in y = 0 (within 1e-9 of its size): \
+                 solving the full system, at twice the time and four times the memory",
+            );
+        }
+        mirror
     } else {
         None
     };
