@@ -48,10 +48,14 @@ fn block_coefficient_is_a_container_ships() {
 }
 
 /// The five dry frequencies within 3 % of the paper's Tables 3 and 4, both conditions. Beam
-/// convergence (full load, 30 / 60 / 120 elements): 1.1351 / 1.1375 / 1.1377, 1.3291 / 1.3308 /
-/// 1.3308, 1.4868 / 1.4877 / 1.4878, 2.4796 / 2.4826 / 2.4826, 2.6889 / 2.6847 / 2.6828 Hz, so
-/// the 60 elements used are within 0.07 % of converged; the largest deviations from the paper
-/// are +2.6 % (ballast 1st lateral mode) and −2.5 % (full-load 3rd lateral mode).
+/// convergence (30 / 60 / 120 elements), full load: 1.1476 / 1.1480 / 1.1481 (1st torsion),
+/// 1.2979 / 1.2996 / 1.2996 (2-node vertical), 1.4770 / 1.4797 / 1.4800 (bending & torsion),
+/// 2.6124 / 2.6161 / 2.6162 (2nd torsion), 2.7431 / 2.7387 / 2.7368 Hz (3-node vertical);
+/// ballast: 1.3073 / 1.3072 / 1.3075, 1.5942 / 1.5927 / 1.5928, 1.9993 / 1.9990 / 1.9994,
+/// 3.2530 / 3.2556 / 3.2571, 3.5090 / 3.4931 / 3.4900 Hz. The 60 elements used are within
+/// 0.09 % of converged; the largest deviations from the paper are +2.7 % (full-load 2nd
+/// torsion), +2.6 % (full-load 1st torsion) and −2.4 % (ballast 1st and 2nd torsion, full-load
+/// 2-node vertical).
 #[test]
 fn dry_frequencies_match_the_paper() {
     for condition in Condition::ALL {
@@ -342,4 +346,49 @@ fn paper_table_with_a_synthetic_added_mass() {
     assert!(table.contains("2. Bending"));
     assert!(table.contains(&format!("{:.3}", 1.0 / (1.0_f64 + k).sqrt())));
     assert_eq!(table.lines().count(), 3 + 5);
+}
+
+/// The character of the paper's modes (Tables 3–4 labels), by the strain energy of our beam: the
+/// lowest flexible mode of both conditions is the 1st torsion (more than 60 % of its strain
+/// energy in St Venant and warping torsion), the "Bend.&Tors." mode is genuinely coupled (at
+/// least 20 % of its strain energy in each of torsion and horizontal bending) and the "2. Torsion"
+/// mode is torsional again (> 60 %). Measured (60 elements) shares: full load 1.00 / 0.50 / 0.63,
+/// ballast 1.00 / 0.32 / 0.68.
+#[test]
+fn lateral_modes_have_the_papers_character() {
+    for condition in Condition::ALL {
+        let model = generate(condition, MeshDensity::Coarse).unwrap();
+        let beam = container_ship::beam(condition);
+        let modes = beam.modes(12, GENERALIZED_MASS).unwrap();
+        let rows = paper::modes(condition);
+        let share = |label: &str| {
+            let row = rows.iter().find(|r| r.label == label).unwrap();
+            let r = paper::matched_dry_mode(&model, row).unwrap();
+            (
+                r,
+                model.modes[r].name.clone(),
+                beam.torsion_share(&modes[r]),
+            )
+        };
+        let (first, name, torsion) = share("1. Torsion");
+        assert_eq!(
+            first, 0,
+            "{condition:?}: the 1st torsion is not the lowest mode"
+        );
+        assert_eq!(name, "1st torsion");
+        assert!(torsion > 0.6, "{condition:?} 1. Torsion: share {torsion}");
+        let (_, name, coupled) = share("Bend.&Tors.");
+        assert_eq!(name, "2-node horizontal bending & torsion");
+        assert!(
+            (0.2..=0.8).contains(&coupled),
+            "{condition:?} Bend.&Tors.: torsion share {coupled}"
+        );
+        let (_, name, torsion) = share("2. Torsion");
+        assert_eq!(name, "2nd torsion");
+        assert!(torsion > 0.6, "{condition:?} 2. Torsion: share {torsion}");
+        println!(
+            "{condition:?}: shares {:?}",
+            [share("1. Torsion").2, coupled, torsion]
+        );
+    }
 }

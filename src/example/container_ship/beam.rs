@@ -61,23 +61,26 @@ pub const SHEAR_MODULUS: f64 = 0.79e11;
 /// The hull girder of the container ship, one structure for both loading conditions, midship
 /// values (see [`taper`] for the distribution along the length).
 ///
-/// Tuned (minimax of the log frequency errors, Nelder–Mead) so that the first five flexible dry
-/// modes of both conditions are within 3 % of the paper's Tables 3 and 4 with the mass
-/// distributions of `loading`. I_v = 120.6 m⁴ and I_h = 144.6 m⁴ are ordinary for a 28 m beam
-/// ship; the vertical shear area 0.52 m² is a low, effective value: it brings the ratio of the
-/// 3-node to the 2-node frequency down to the paper's 2.0, which the paper's FE model gets from
-/// more than a beam's shear flexibility. The open section's St Venant constant J = 60.9 m⁴
-/// (closed double bottom and wing tanks), warping constant I_w = 35 820 m⁶ and a shear centre
-/// 16.3 m below the keel couple horizontal bending and torsion strongly.
+/// Tuned together with the tank positions of `loading` (least squares, then minimax of the log
+/// frequency errors, Nelder–Mead, with the strain-energy character of the lateral modes as a
+/// constraint) so that the first five flexible dry modes of both conditions are within 3 % of the
+/// paper's Tables 3 and 4 and in the paper's order: 1st torsion lowest, then 2-node vertical
+/// bending, a coupled horizontal bending & torsion mode, the 2nd torsion and 3-node vertical
+/// bending. I_v = 110.2 m⁴ and I_h = 263.1 m⁴ are ordinary for a 28 m beam ship; the shear areas
+/// (vertical 0.671 m², horizontal 0.807 m²) are low, effective values: they bring the ratios of
+/// the higher to the lowest frequencies down to the paper's, which its FE model gets from more
+/// than a beam's shear flexibility. The low St Venant constant J = 36.6 m⁴ and warping constant
+/// I_w = 3 663 m⁶ of the open section put the 1-node torsion below horizontal bending; the shear
+/// centre 1.5 m above the keel, well below the mass centres, couples the two through inertia.
 pub const HULL_GIRDER: Structure = Structure {
-    vertical_bending: YOUNGS_MODULUS * 120.6,
-    vertical_shear: SHEAR_MODULUS * 0.522,
-    horizontal_bending: YOUNGS_MODULUS * 144.6,
-    horizontal_shear: SHEAR_MODULUS * 4.714,
-    torsion: SHEAR_MODULUS * 60.9,
-    warping: YOUNGS_MODULUS * 35_820.0,
+    vertical_bending: YOUNGS_MODULUS * 110.2,
+    vertical_shear: SHEAR_MODULUS * 0.671,
+    horizontal_bending: YOUNGS_MODULUS * 263.1,
+    horizontal_shear: SHEAR_MODULUS * 0.807,
+    torsion: SHEAR_MODULUS * 36.6,
+    warping: YOUNGS_MODULUS * 3_663.0,
     neutral_axis_height: 7.2,
-    shear_centre_height: -16.3,
+    shear_centre_height: 1.51,
 };
 
 /// The fraction of the midship section properties at x: 1 over the cargo region, falling

@@ -132,17 +132,18 @@ fn lightweight() -> Vec<MassItem> {
     ]
 }
 
-/// Full-load deadweight (Table 2, 22 593 t): containers in the holds and on the hatch covers.
+/// Full-load deadweight (Table 2, 22 593 t): containers in the holds and stacked on the hatch
+/// covers, their centre 14 m above the keel (2 m below the deck: holds full and deck stacks).
 fn full_load_deadweight() -> Vec<MassItem> {
     vec![
-        item("cargo, aft holds", 5_000.0, 32.0, 70.0, 11.0, 7.0, 6.5),
-        item("cargo, midship holds", 3_500.0, 70.0, 100.0, 11.0, 7.8, 6.5),
+        item("cargo, aft holds", 5_000.0, 32.0, 70.0, 14.0, 7.0, 6.5),
+        item("cargo, midship holds", 3_500.0, 70.0, 100.0, 14.0, 7.8, 6.5),
         item(
             "cargo, forward holds",
             8_650.0,
             100.0,
             162.0,
-            11.0,
+            14.0,
             6.0,
             6.5,
         ),
@@ -172,13 +173,17 @@ fn full_load_deadweight() -> Vec<MassItem> {
     ]
 }
 
-/// Ballast deadweight (Table 2, 11 783.5 t): no cargo, ballast in the double bottom, the wing
-/// tanks and the peaks.
+/// Ballast deadweight (Table 2, 11 783.5 t): no cargo, 11 250 t of ballast water. Part of it is
+/// held midship (double bottom and lower wing tanks, 60–115 m), most in the wing and hopper tanks
+/// alongside the first and last holds (32–48 m and 128–144 m, near 0.2 Lbp and 0.8 Lbp, where the
+/// 1st torsion mode twists and the 2nd has its nodes) and in deep tanks at the ends of the
+/// cargo space: this gives the ballast condition roll inertia where the 1-node torsion mode has
+/// its amplitude, while keeping the longitudinal mass distribution that sets the vertical modes.
 fn ballast_deadweight() -> Vec<MassItem> {
     vec![
         item(
             "ballast water, double bottom",
-            4_000.0,
+            2_020.0,
             60.0,
             115.0,
             0.8,
@@ -186,13 +191,49 @@ fn ballast_deadweight() -> Vec<MassItem> {
             0.5,
         ),
         item(
-            "ballast water, wing tanks",
-            6_500.0,
+            "ballast water, midship lower wing tanks",
+            1_531.0,
             65.0,
             110.0,
-            7.0,
+            4.56,
             13.0,
             4.0,
+        ),
+        item(
+            "ballast water, aft wing and hopper tanks",
+            3_212.0,
+            32.0,
+            48.0,
+            6.0,
+            12.8,
+            3.0,
+        ),
+        item(
+            "ballast water, forward wing and hopper tanks",
+            1_757.0,
+            128.0,
+            144.0,
+            6.0,
+            12.8,
+            3.0,
+        ),
+        item(
+            "ballast water, aft deep tank",
+            990.0,
+            12.0,
+            20.0,
+            4.0,
+            5.0,
+            2.0,
+        ),
+        item(
+            "ballast water, forward deep tank",
+            990.0,
+            150.0,
+            160.0,
+            4.0,
+            5.0,
+            2.0,
         ),
         item(
             "ballast water, fore peak",

@@ -49,8 +49,9 @@ const fn row(
 /// The paper shows no shapes beyond these labels, so its modes are matched with ours by family
 /// and order: its two bending modes with our first two vertical modes, its "1. Torsion",
 /// "Bend.&Tors." and "2. Torsion" with our first three coupled horizontal bending and torsion
-/// modes. (By the strain energy of our beam, its first coupled mode is more bending than
-/// torsion, and its second nearly pure torsion: see the names of the generated modes.)
+/// modes. By the strain energy of our beam these have the paper's characters: the first is
+/// torsion (> 99 %), the second coupled (torsion 50 % full load, 31 % ballast), the third
+/// torsion again (63 % / 69 %); see the names of the generated modes.
 pub fn modes(condition: Condition) -> [PaperMode; 5] {
     const T1: (Family, usize) = (Family::Lateral, 1);
     const V2: (Family, usize) = (Family::Vertical, 1);
