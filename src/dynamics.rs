@@ -174,9 +174,9 @@ impl Parameters {
                 )));
             }
         }
-        if let Some(i) = self.zeta.iter().position(|&z| z < 0.0) {
+        if let Some(i) = self.zeta.iter().position(|z| !(0.0..=MAX_ZETA).contains(z)) {
             return Err(DynamicsError(format!(
-                "zeta[{}] = {} is negative",
+                "zeta[{}] = {} is outside 0..={MAX_ZETA:e}",
                 i + 1,
                 self.zeta[i]
             )));
@@ -238,6 +238,11 @@ impl WetModes {
     }
 }
 
+/// The largest damping ratio accepted: far beyond any structure (ζ = 1 is critical), and small
+/// enough that the step map's matrix exponential stays finite and quick to compute (for
+/// ζ ~ 1e50 it does not return).
+pub const MAX_ZETA: f64 = 1e6;
+
 /// The exact one-step map of one wet mode for one step size h: with the force g(τ) = g0 + ġ τ
 /// over the step, q(h) = row 0 · [q0, q̇0, g0, ġ] and q̇(h) = row 1 · [q0, q̇0, g0, ġ].
 #[derive(Clone, Copy, Debug)]
@@ -246,7 +251,7 @@ struct Propagator {
 }
 
 impl Propagator {
-    fn new(omega: f64, zeta: f64, h: f64) -> Propagator {
+    fn new(omega: f64, zeta: f64, h: f64) -> Result<Propagator, DynamicsError> {
         // d/dt [q, q̇, g, ġ] = S [q, q̇, g, ġ]: q̈ = −ω²q − 2ζωq̇ + g, g' = ġ, ġ' = 0.
         #[rustfmt::skip]
         let system = Matrix4::new(
@@ -255,13 +260,20 @@ impl Propagator {
             0.0, 0.0, 0.0, 1.0,
             0.0, 0.0, 0.0, 0.0,
         );
-        let e = (system * h).exp();
-        Propagator {
+        let scaled = system * h;
+        let e = scaled.exp();
+        if !(scaled.iter().all(|v| v.is_finite()) && e.iter().all(|v| v.is_finite())) {
+            return Err(DynamicsError(format!(
+                "no finite step map for a wet mode of ω = {omega} rad/s, ζ = {zeta} over \
+                 h = {h} s"
+            )));
+        }
+        Ok(Propagator {
             rows: [
                 [e[(0, 0)], e[(0, 1)], e[(0, 2)], e[(0, 3)]],
                 [e[(1, 0)], e[(1, 1)], e[(1, 2)], e[(1, 3)]],
             ],
-        }
+        })
     }
 }
 
@@ -592,7 +604,7 @@ impl Simulator {
                 "the step size {h} s is not positive"
             )));
         }
-        let slot = self.propagators_for(h);
+        let slot = self.propagators_for(h)?;
         let propagators = &self.propagators[slot].1;
         for (j, prop) in propagators.iter().enumerate() {
             let x = [
@@ -622,10 +634,10 @@ impl Simulator {
     }
 
     /// The index in the cache of the propagators for step size h, computing them if needed.
-    fn propagators_for(&mut self, h: f64) -> usize {
+    fn propagators_for(&mut self, h: f64) -> Result<usize, DynamicsError> {
         let key = h.to_bits();
         if let Some(i) = self.propagators.iter().position(|(k, _)| *k == key) {
-            return i;
+            return Ok(i);
         }
         if self.propagators.len() == PROPAGATOR_CACHE {
             self.propagators.remove(0);
@@ -636,9 +648,9 @@ impl Simulator {
             .iter()
             .zip(&self.wet.zeta)
             .map(|(&w, &z)| Propagator::new(w, z, h))
-            .collect();
+            .collect::<Result<_, _>>()?;
         self.propagators.push((key, set));
-        self.propagators.len() - 1
+        Ok(self.propagators.len() - 1)
     }
 
     /// The k-th time derivative of the wet coordinates, q^(k), from the equations of motion:

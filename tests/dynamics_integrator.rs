@@ -367,7 +367,18 @@ fn bad_parameters_and_inputs_are_rejected_with_the_item_named() {
     let err = Simulator::new(structure.clone(), params, 0.0)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("zeta[2]") && err.contains("negative"), "{err}");
+    assert!(err.contains("zeta[2] = -0.1 is outside 0..=1e6"), "{err}");
+    // A damping ratio far beyond any structure is refused rather than left to a matrix
+    // exponential that (at ζ ~ 1e50) never returns.
+    let mut params = Parameters::defaults(&structure);
+    params.zeta[0] = 1e50;
+    let err = Simulator::new(structure.clone(), params, 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("zeta[1] = 100000000000000000000000000000000000000000000000000 is outside"),
+        "{err}"
+    );
     let mut params = Parameters::defaults(&structure);
     params.rho = 0.0;
     let err = Simulator::new(structure.clone(), params, 0.0)

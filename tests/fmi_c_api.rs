@@ -702,3 +702,38 @@ fn parameters_set_in_initialization_mode_update_the_calculated_parameters() {
         fmi2FreeInstance(c);
     }
 }
+
+/// An input derivative holds for the step it was given for; the next step, without one, holds
+/// the input at the value the ramp reached. A damping ratio beyond 1e6 is refused (a matrix
+/// exponential at ζ ~ 1e50 would never return).
+#[test]
+fn input_derivatives_last_one_step_and_absurd_damping_is_refused() {
+    let fixture = Fixture::hemisphere("rate");
+    let log = new_log();
+    let c = instantiate(&fixture, &fixture.guid, log);
+    // SAFETY: c is live until fmi2FreeInstance; arrays of nvr elements.
+    unsafe {
+        assert_eq!(set(c, &[Variable::Zeta(0)], &[1e50]), Status::Error);
+        assert!(
+            last_error(log).contains("zeta[1]") && last_error(log).contains("outside 0..=1e6"),
+            "{}",
+            last_error(log)
+        );
+        initialize(c, 0.0);
+        assert_eq!(set(c, &[Variable::Force(0)], &[10.0]), Status::Ok);
+        let f = [vr(Variable::Force(0))];
+        assert_eq!(
+            fmi2SetRealInputDerivatives(c, f.as_ptr(), 1, [1].as_ptr(), [5.0].as_ptr()),
+            Status::Ok
+        );
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Status::Ok);
+        assert_eq!(get(c, &[Variable::Force(0)]), vec![10.5]);
+        assert_eq!(fmi2DoStep(c, 0.1, 0.1, 1), Status::Ok);
+        assert_eq!(
+            get(c, &[Variable::Force(0)]),
+            vec![10.5],
+            "the rate was applied again in a step it was not given for"
+        );
+        fmi2FreeInstance(c);
+    }
+}

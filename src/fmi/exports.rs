@@ -548,14 +548,14 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 return null_argument(instance, "fmi2SerializeFMUstate", "FMUstate");
             }
             let serialized = instance.serialize(&*(state as *const Snapshot));
-            if serialized.len() != size {
+            if serialized.len() > size {
                 return instance.error(&format!(
                     "fmi2SerializeFMUstate: size {size} given, the state takes {} bytes \
                      (fmi2SerializedFMUstateSize)",
                     serialized.len()
                 ));
             }
-            let Some(out) = slice_mut(bytes.cast::<u8>(), size) else {
+            let Some(out) = slice_mut(bytes.cast::<u8>(), serialized.len()) else {
                 return null_argument(instance, "fmi2SerializeFMUstate", "serializedState");
             };
             out.copy_from_slice(&serialized);

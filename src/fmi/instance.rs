@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, mpsc};
 use std::time::Instant;
 
 use crate::bem::{self, Progress};
-use crate::dynamics::{Parameters, Simulator, State, Structure};
+use crate::dynamics::{MAX_ZETA, Parameters, Simulator, State, Structure};
 
 use super::resources::BundledModel;
 use super::types::{Category, Logger, Status};
@@ -446,9 +446,9 @@ impl Instance {
                     return self
                         .error(&format!("fmi2SetReal: rho = {value} kg/m3 is not positive"));
                 }
-                Variable::Zeta(j) if value < 0.0 => {
+                Variable::Zeta(j) if !(0.0..=MAX_ZETA).contains(&value) => {
                     return self.error(&format!(
-                        "fmi2SetReal: zeta[{}] = {value} is negative",
+                        "fmi2SetReal: zeta[{}] = {value} is outside 0..={MAX_ZETA:e}",
                         j + 1
                     ));
                 }
@@ -602,8 +602,14 @@ impl Instance {
         if let Err(e) = result {
             return self.error(&format!("fmi2DoStep: {e}"));
         }
-        // The inputs held after the step are the extrapolated ones.
+        // The inputs held after the step are the extrapolated ones, f(tc + h). An input
+        // derivative holds for the step it was given for: the next step interpolates only with
+        // derivatives set for it (otherwise a rate sent once would be applied forever).
         self.force.copy_from_slice(simulator.force());
+        self.force_rate.fill(0.0);
+        if let Err(e) = simulator.set_force_rate(&self.force_rate) {
+            return self.error(&format!("fmi2DoStep: {e}"));
+        }
         Status::Ok
     }
 

@@ -94,14 +94,19 @@ impl Logger {
         self.instance_name.to_str().unwrap_or("(not UTF-8)")
     }
 
-    /// fmi2SetDebugLogging: with no categories, all are switched; otherwise only the listed
-    /// ones are on (if `on`) and the rest off. Unknown names are an error naming them.
+    /// fmi2SetDebugLogging: with no categories, all are switched; with `on`, only the listed
+    /// ones are on and the rest off; with `off`, the listed ones are switched off and the rest
+    /// keep their setting. Unknown names are an error naming them.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
         if categories.is_empty() {
             self.enabled = [on; LOG_CATEGORIES.len()];
             return Ok(());
         }
-        let mut enabled = [false; LOG_CATEGORIES.len()];
+        let mut enabled = if on {
+            [false; LOG_CATEGORIES.len()]
+        } else {
+            self.enabled
+        };
         for name in categories {
             let k = LOG_CATEGORIES
                 .iter()
