@@ -737,3 +737,37 @@ fn input_derivatives_last_one_step_and_absurd_damping_is_refused() {
         fmi2FreeInstance(c);
     }
 }
+
+/// An FMU state pointer is used only while it is a live state of this instance: a freed one, or
+/// one of another instance, is answered with fmi2Error and a message, not undefined behaviour.
+#[test]
+fn stale_and_foreign_fmu_states_are_rejected() {
+    let fixture = Fixture::hemisphere("states");
+    let log = new_log();
+    let a = instantiate(&fixture, &fixture.guid, log);
+    let b = instantiate(&fixture, &fixture.guid, log);
+    // SAFETY: a and b are live until fmi2FreeInstance; the state pointers come from the FMU.
+    unsafe {
+        initialize(a, 0.0);
+        initialize(b, 0.0);
+        let mut state: FmuState = null_mut();
+        assert_eq!(fmi2GetFMUstate(a, &mut state), Status::Ok);
+        assert_eq!(
+            fmi2SetFMUstate(b, state),
+            Status::Error,
+            "a state of another instance"
+        );
+        assert!(last_error(log).contains("not a live state of this instance"));
+        let mut copy = state;
+        assert_eq!(fmi2FreeFMUstate(a, &mut state), Status::Ok);
+        assert!(state.is_null());
+        assert_eq!(fmi2SetFMUstate(a, copy), Status::Error, "a freed state");
+        assert_eq!(fmi2FreeFMUstate(a, &mut copy), Status::Error, "freed twice");
+        assert!(last_error(log).contains("freed already"));
+        // A state the master never frees goes with its instance.
+        let mut kept: FmuState = null_mut();
+        assert_eq!(fmi2GetFMUstate(a, &mut kept), Status::Ok);
+        fmi2FreeInstance(a);
+        fmi2FreeInstance(b);
+    }
+}

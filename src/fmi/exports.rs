@@ -6,7 +6,7 @@
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::instance::{Instance, Snapshot};
+use super::instance::Instance;
 use super::resources;
 use super::types::{
     CO_SIMULATION, CallbackFunctions, Category, DO_STEP_STATUS, FMI2_FALSE, LAST_SUCCESSFUL_TIME,
@@ -466,10 +466,13 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> 
                 Err(status) => return status,
             };
             if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snapshot)) as FmuState;
+                *state = instance.keep_state(snapshot) as FmuState;
             } else {
                 // §2.1.8: a non-NULL *FMUstate is a previous state of this FMU, overwritten.
-                *(*state as *mut Snapshot) = snapshot;
+                match instance.state("fmi2GetFMUstate", *state as usize) {
+                    Ok(kept) => *kept = snapshot,
+                    Err(status) => return status,
+                }
             }
             Status::Ok
         })
@@ -487,8 +490,11 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Statu
             if state.is_null() {
                 return null_argument(instance, "fmi2SetFMUstate", "FMUstate");
             }
-            let snapshot = &*(state as *const Snapshot);
-            instance.restore(snapshot)
+            let snapshot = match instance.state("fmi2SetFMUstate", state as usize) {
+                Ok(kept) => kept.clone(),
+                Err(status) => return status,
+            };
+            instance.restore(&snapshot)
         })
     }
 }
@@ -504,7 +510,13 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut FmuState) ->
                 return null_argument(instance, "fmi2FreeFMUstate", "FMUstate");
             }
             if !(*state).is_null() {
-                drop(Box::from_raw(*state as *mut Snapshot));
+                if !instance.free_state(*state as usize) {
+                    return instance.error(&format!(
+                        "fmi2FreeFMUstate: the FMUstate {:#x} is not a live state of this \
+                         instance (freed already, or from another instance)",
+                        *state as usize
+                    ));
+                }
                 *state = std::ptr::null_mut();
             }
             Status::Ok
@@ -526,7 +538,11 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             if state.is_null() || size.is_null() {
                 return null_argument(instance, "fmi2SerializedFMUstateSize", "FMUstate or size");
             }
-            *size = instance.serialize(&*(state as *const Snapshot)).len();
+            let snapshot = match instance.state("fmi2SerializedFMUstateSize", state as usize) {
+                Ok(kept) => kept.clone(),
+                Err(status) => return status,
+            };
+            *size = instance.serialize(&snapshot).len();
             Status::Ok
         })
     }
@@ -547,7 +563,11 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
             if state.is_null() {
                 return null_argument(instance, "fmi2SerializeFMUstate", "FMUstate");
             }
-            let serialized = instance.serialize(&*(state as *const Snapshot));
+            let snapshot = match instance.state("fmi2SerializeFMUstate", state as usize) {
+                Ok(kept) => kept.clone(),
+                Err(status) => return status,
+            };
+            let serialized = instance.serialize(&snapshot);
             if serialized.len() > size {
                 return instance.error(&format!(
                     "fmi2SerializeFMUstate: size {size} given, the state takes {} bytes \
@@ -587,9 +607,12 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 Err(status) => return status,
             };
             if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snapshot)) as FmuState;
+                *state = instance.keep_state(snapshot) as FmuState;
             } else {
-                *(*state as *mut Snapshot) = snapshot;
+                match instance.state("fmi2DeSerializeFMUstate", *state as usize) {
+                    Ok(kept) => *kept = snapshot,
+                    Err(status) => return status,
+                }
             }
             Status::Ok
         })

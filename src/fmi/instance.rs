@@ -77,6 +77,11 @@ pub struct Instance {
     simulator: Option<Simulator>,
     /// Parameters were set after the simulator was built.
     parameters_changed: bool,
+    /// The FMU states handed to the master (fmi2GetFMUstate, fmi2DeSerializeFMUstate), by the
+    /// address the master holds: a pointer passed back is used only if it is one of these, so a
+    /// stale, freed or foreign pointer is an error rather than undefined behaviour, and
+    /// fmi2FreeInstance frees the states the master did not.
+    states: HashMap<usize, Box<Snapshot>>,
 }
 
 impl Instance {
@@ -101,8 +106,33 @@ impl Instance {
             structure: None,
             simulator: None,
             parameters_changed: false,
+            states: HashMap::new(),
             bundled,
         }
+    }
+
+    /// Keeps `snapshot` as an FMU state of this instance; returns the address the master holds.
+    pub fn keep_state(&mut self, snapshot: Snapshot) -> usize {
+        let boxed = Box::new(snapshot);
+        let address = &*boxed as *const Snapshot as usize;
+        self.states.insert(address, boxed);
+        address
+    }
+
+    /// The FMU state at `address`, if this instance handed it out and it was not freed.
+    pub fn state(&mut self, call: &str, address: usize) -> Result<&mut Snapshot, Status> {
+        if self.states.contains_key(&address) {
+            return Ok(self.states.get_mut(&address).expect("just checked"));
+        }
+        Err(self.error(&format!(
+            "{call}: the FMUstate {address:#x} is not a live state of this instance (freed, or \
+             from another instance)"
+        )))
+    }
+
+    /// Frees the FMU state at `address`; false if it is not a live state of this instance.
+    pub fn free_state(&mut self, address: usize) -> bool {
+        self.states.remove(&address).is_some()
     }
 
     /// Marks the instance unusable after a panic was caught at the C boundary.
