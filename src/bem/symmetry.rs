@@ -70,6 +70,11 @@ pub(crate) fn detect(mesh: &Mesh) -> Option<Mirror> {
         }
         let centroid_y: f64 = panel.iter().map(|&n| mesh.nodes[n][1]).sum();
         if centroid_y > 0.0 {
+            // The half y > 0 must lie wholly on its side of the plane, or a mirror pair of
+            // nodes would both become unknowns of the half problem.
+            if panel.iter().any(|&n| mesh.nodes[n][1] < -tolerance) {
+                return None;
+            }
             half_panels.push(index);
         }
     }
