@@ -41,6 +41,20 @@ pub(crate) fn gmres(
     m: usize,
     tolerance: f64,
 ) -> Result<(Mat<f64>, usize), BemError> {
+    gmres_with(matrix, rhs, n, m, tolerance, RESTART, MAX_ITERATIONS)
+}
+
+/// [`gmres`] with its restart length and product budget given (tests exercise restarts and
+/// the budget on small systems).
+fn gmres_with(
+    matrix: &[f64],
+    rhs: &[f64],
+    n: usize,
+    m: usize,
+    tolerance: f64,
+    restart: usize,
+    max_products: usize,
+) -> Result<(Mat<f64>, usize), BemError> {
     let k = MatRef::from_column_major_slice(matrix, n, n).transpose();
     let b = MatRef::from_column_major_slice(rhs, m, n)
         .transpose()
@@ -87,14 +101,14 @@ pub(crate) fn gmres(
             return Ok((x, products));
         }
         let mut active: Vec<usize> = (0..columns.len()).collect();
-        for step in 0..RESTART {
+        for step in 0..restart {
             if active.is_empty() {
                 break;
             }
-            if products >= MAX_ITERATIONS {
+            if products >= max_products {
                 return Err(BemError(format!(
                     "GMRES did not reach the relative residual {tolerance:e} in \
-                     {MAX_ITERATIONS} iterations"
+                     {max_products} iterations"
                 )));
             }
             let mut krylov = Mat::<f64>::zeros(n, active.len());
@@ -173,5 +187,49 @@ pub(crate) fn gmres(
                     .for_each(|(xi, vi)| *xi += y[l] * vi);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A non-symmetric second-kind system I + K/(2n) of size n, row-major, with m right-hand
+    /// sides: deterministic entries in [−1, 1].
+    fn system(n: usize, m: usize) -> (Vec<f64>, Vec<f64>) {
+        let entry = |i: usize, j: usize| ((i * 7919 + j * 104_729) % 2001) as f64 / 1000.0 - 1.0;
+        let mut matrix = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                matrix[i * n + j] = entry(i, j) / (2.0 * n as f64) + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let rhs = (0..n * m).map(|k| entry(k, 3 * k + 1)).collect();
+        (matrix, rhs)
+    }
+
+    /// Restarting after 3 Krylov vectors still converges to the LU solution (the BEM runs
+    /// converge in 7–15 products, far below the restart length of 60, so only this test
+    /// exercises the restart path).
+    #[test]
+    fn restarted_gmres_agrees_with_lu() {
+        let (n, m) = (40, 3);
+        let (matrix, rhs) = system(n, m);
+        let lu = dense_lu(&matrix, &rhs, n, m);
+        let (x, products) = gmres_with(&matrix, &rhs, n, m, 1e-12, 3, 500).unwrap();
+        assert!(products > 4, "a restart happened ({products} products)");
+        let error = (&x - &lu).norm_l2() / lu.norm_l2();
+        assert!(error < 1e-10, "GMRES vs LU {error:e}");
+    }
+
+    #[test]
+    fn budget_and_breakdown_are_errors() {
+        let (n, m) = (40, 2);
+        let (matrix, rhs) = system(n, m);
+        let err = gmres_with(&matrix, &rhs, n, m, 1e-14, 2, 4).unwrap_err();
+        assert!(err.0.contains("did not reach"), "{err}");
+        let zero = vec![0.0; n * n];
+        let err = gmres(&zero, &rhs, n, m, 1e-8).unwrap_err();
+        assert!(err.0.contains("singular"), "{err}");
     }
 }
