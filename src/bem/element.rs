@@ -15,6 +15,7 @@ pub(crate) struct Element {
     /// Node indices in panel order.
     pub nodes: [usize; 4],
     pub corners: [[f64; 3]; 4],
+    /// The mean of its distinct corners, in m (where the quadrature rule is chosen from).
     pub centroid: [f64; 3],
     /// The largest distance between two corners, in m.
     pub size: f64,
@@ -33,10 +34,12 @@ impl Element {
     pub fn new(mesh: &Mesh, panel: usize) -> Element {
         let nodes = mesh.panels[panel];
         let corners = mesh.corners(panel);
+        // The mean of the distinct corners (a triangle's repeated node counted once).
+        let distinct = if Mesh::is_triangle(&nodes) { 3 } else { 4 };
         let mut centroid = [0.0; 3];
-        for c in &corners {
+        for c in &corners[..distinct] {
             for k in 0..3 {
-                centroid[k] += 0.25 * c[k];
+                centroid[k] += c[k] / distinct as f64;
             }
         }
         let mut size: f64 = 0.0;
@@ -55,7 +58,7 @@ impl Element {
 
     /// True if the panel is a triangle (n4 == n3).
     pub fn is_triangle(&self) -> bool {
-        self.nodes[3] == self.nodes[2]
+        Mesh::is_triangle(&self.nodes)
     }
 
     /// The same triangle with its corners renumbered so that its corner `corner` comes first
