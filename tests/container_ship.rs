@@ -48,14 +48,13 @@ fn block_coefficient_is_a_container_ships() {
 }
 
 /// The five dry frequencies within 3 % of the paper's Tables 3 and 4, both conditions. Beam
-/// convergence (30 / 60 / 120 elements), full load: 1.1476 / 1.1480 / 1.1481 (1st torsion),
-/// 1.2979 / 1.2996 / 1.2996 (2-node vertical), 1.4770 / 1.4797 / 1.4800 (bending & torsion),
-/// 2.6124 / 2.6161 / 2.6162 (2nd torsion), 2.7431 / 2.7387 / 2.7368 Hz (3-node vertical);
-/// ballast: 1.3073 / 1.3072 / 1.3075, 1.5942 / 1.5927 / 1.5928, 1.9993 / 1.9990 / 1.9994,
-/// 3.2530 / 3.2556 / 3.2571, 3.5090 / 3.4931 / 3.4900 Hz. The 60 elements used are within
-/// 0.09 % of converged; the largest deviations from the paper are +2.7 % (full-load 2nd
-/// torsion), +2.6 % (full-load 1st torsion) and −2.4 % (ballast 1st and 2nd torsion, full-load
-/// 2-node vertical).
+/// convergence (30 / 60 / 120 elements), full load: 1.1460 / 1.1481 / 1.1476 (1st torsion),
+/// 1.3268 / 1.3285 / 1.3285 (2-node vertical), 1.4747 / 1.4791 / 1.4786 (bending & torsion),
+/// 2.5850 / 2.5851 / 2.5849 (2nd torsion), 2.7213 / 2.7170 / 2.7151 Hz (3-node vertical);
+/// ballast: 1.3244 / 1.3286 / 1.3276, 1.6075 / 1.6060 / 1.6060, 1.9758 / 1.9777 / 1.9776,
+/// 3.3783 / 3.3878 / 3.3830, 3.4376 / 3.4217 / 3.4187 Hz. The 60 elements used are within
+/// 0.15 % of converged; the largest deviations from the paper are +2.6 % (full-load 1st
+/// torsion) and −2.4 % (full-load bending & torsion), the rest within ±1.6 %.
 #[test]
 fn dry_frequencies_match_the_paper() {
     for condition in Condition::ALL {
@@ -352,8 +351,8 @@ fn paper_table_with_a_synthetic_added_mass() {
 /// lowest flexible mode of both conditions is the 1st torsion (more than 60 % of its strain
 /// energy in St Venant and warping torsion), the "Bend.&Tors." mode is genuinely coupled (at
 /// least 20 % of its strain energy in each of torsion and horizontal bending) and the "2. Torsion"
-/// mode is torsional again (> 60 %). Measured (60 elements) shares: full load 1.00 / 0.50 / 0.63,
-/// ballast 1.00 / 0.32 / 0.68.
+/// mode is torsional again (> 60 %). Measured (60 elements) shares: full load 0.99 / 0.57 / 0.69,
+/// ballast 0.99 / 0.44 / 0.63.
 #[test]
 fn lateral_modes_have_the_papers_character() {
     for condition in Condition::ALL {
@@ -390,5 +389,29 @@ fn lateral_modes_have_the_papers_character() {
             "{condition:?}: shares {:?}",
             [share("1. Torsion").2, coupled, torsion]
         );
+    }
+}
+
+/// Issue 4: the open-deck hull twists about a shear centre below the keel (an open section's
+/// shear centre lies outside it, on the side away from the open deck), at least 2 m below it
+/// and not more than a depth (16.1 m) below. The ends are closed torsion boxes, stiffer in St
+/// Venant torsion than the open holds between them.
+#[test]
+fn shear_centre_is_below_the_keel_of_the_open_holds() {
+    for condition in Condition::ALL {
+        let s = container_ship::beam(condition).structure;
+        assert!(
+            (-hull::DEPTH..=-2.0).contains(&s.shear_centre_height),
+            "{condition:?}: shear centre {} m above the keel",
+            s.shear_centre_height
+        );
+        assert_eq!(s.closed_fraction(0.0), 1.0, "aft body not closed");
+        assert_eq!(s.closed_fraction(hull::LENGTH), 1.0, "fore body not closed");
+        assert_eq!(
+            s.closed_fraction(0.5 * hull::LENGTH),
+            0.0,
+            "midship not open"
+        );
+        assert!(s.closed_torsion_ratio > 1.0, "closed boxes not stiffer");
     }
 }

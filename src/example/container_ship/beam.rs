@@ -47,6 +47,16 @@ pub struct Structure {
     pub torsion: f64,
     /// Warping stiffness EI_w in N·m⁴.
     pub warping: f64,
+    /// The St Venant stiffness of the closed torsion boxes outside the open holds (aft body with
+    /// the engine room, fore body; see [`Structure::closed_fraction`]) over that of the open
+    /// section, at the same fraction of the midship properties.
+    pub closed_torsion_ratio: f64,
+    /// The warping stiffness of the closed torsion boxes over that of the open section.
+    pub closed_warping_ratio: f64,
+    /// Where the aft torsion box ends and the open holds begin, m from the AP.
+    pub holds_aft_end: f64,
+    /// Where the open holds end and the fore torsion box begins, m from the AP.
+    pub holds_fore_end: f64,
     /// Height ζ_NA of the horizontal neutral axis above the keel in m.
     pub neutral_axis_height: f64,
     /// Height ζ_S of the shear centre above the keel in m (negative: below the keel).
@@ -61,26 +71,41 @@ pub const SHEAR_MODULUS: f64 = 0.79e11;
 /// The hull girder of the container ship, one structure for both loading conditions, midship
 /// values (see [`taper`] for the distribution along the length).
 ///
+/// An open-deck container ship: the holds are open sections whose shear centre lies below the
+/// keel (here 2.0 m), the aft body with the engine room and the fore body are closed torsion
+/// boxes. The boxes have 2.38 times the St Venant stiffness of the open section and restrain its
+/// warping: their effective warping stiffness is 20 times the open section's (the open holds'
+/// warping is carried into the closed ends, which is where an open girder gets most of its
+/// warping resistance). The closed regions reach 10 m into the first hold (to 42 m from the AP)
+/// and start 17 m aft of the last hold's end (145 m), each with the 6 m [`CLOSED_TRANSITION`]:
+/// effective positions, not the bulkheads themselves.
+///
 /// Tuned together with the tank positions of `loading` (least squares, then minimax of the log
 /// frequency errors, Nelder–Mead, with the strain-energy character of the lateral modes as a
 /// constraint) so that the first five flexible dry modes of both conditions are within 3 % of the
 /// paper's Tables 3 and 4 and in the paper's order: 1st torsion lowest, then 2-node vertical
 /// bending, a coupled horizontal bending & torsion mode, the 2nd torsion and 3-node vertical
-/// bending. I_v = 110.2 m⁴ and I_h = 263.1 m⁴ are ordinary for a 28 m beam ship; the shear areas
-/// (vertical 0.671 m², horizontal 0.807 m²) are low, effective values: they bring the ratios of
+/// bending. I_v = 118.0 m⁴ and I_h = 307.0 m⁴ are ordinary for a 28 m beam ship; the shear areas
+/// (vertical 0.566 m², horizontal 0.877 m²) are low, effective values: they bring the ratios of
 /// the higher to the lowest frequencies down to the paper's, which its FE model gets from more
-/// than a beam's shear flexibility. The low St Venant constant J = 36.6 m⁴ and warping constant
-/// I_w = 3 663 m⁶ of the open section put the 1-node torsion below horizontal bending; the shear
-/// centre 1.5 m above the keel, well below the mass centres, couples the two through inertia.
+/// than a beam's shear flexibility. The low St Venant constant J = 38.9 m⁴ and warping constant
+/// I_w = 736.5 m⁶ of the open section put the 1-node torsion below horizontal bending; the shear
+/// centre below the keel, far below the mass centres, couples the two through inertia. The shear
+/// centre was free from 2 m to 16 m below the keel: the tuning drives it to the 2 m bound (3 m
+/// below the keel gives at best 3.5 % worst error).
 pub const HULL_GIRDER: Structure = Structure {
-    vertical_bending: YOUNGS_MODULUS * 110.2,
-    vertical_shear: SHEAR_MODULUS * 0.671,
-    horizontal_bending: YOUNGS_MODULUS * 263.1,
-    horizontal_shear: SHEAR_MODULUS * 0.807,
-    torsion: SHEAR_MODULUS * 36.6,
-    warping: YOUNGS_MODULUS * 3_663.0,
+    vertical_bending: YOUNGS_MODULUS * 117.95,
+    vertical_shear: SHEAR_MODULUS * 0.5656,
+    horizontal_bending: YOUNGS_MODULUS * 307.0,
+    horizontal_shear: SHEAR_MODULUS * 0.8773,
+    torsion: SHEAR_MODULUS * 38.93,
+    warping: YOUNGS_MODULUS * 736.5,
+    closed_torsion_ratio: 2.384,
+    closed_warping_ratio: 20.0,
+    holds_aft_end: 42.0,
+    holds_fore_end: 145.05,
     neutral_axis_height: 7.2,
-    shear_centre_height: 1.51,
+    shear_centre_height: -2.0,
 };
 
 /// The fraction of the midship section properties at x: 1 over the cargo region, falling
@@ -102,6 +127,20 @@ pub fn taper(x: f64) -> f64 {
         }
     }
     POINTS[POINTS.len() - 1].1
+}
+
+/// Length in m over which the section changes from closed to open at each end of the holds.
+pub const CLOSED_TRANSITION: f64 = 6.0;
+
+impl Structure {
+    /// The fraction 0..1 of the section at x (m from the AP) that is closed: 1 in the torsion
+    /// boxes (aft of [`Structure::holds_aft_end`] and forward of [`Structure::holds_fore_end`]),
+    /// 0 in the open holds, linear over [`CLOSED_TRANSITION`] inside each end of the holds.
+    pub fn closed_fraction(&self, x: f64) -> f64 {
+        let aft = (self.holds_aft_end - x) / CLOSED_TRANSITION + 1.0;
+        let fore = (x - self.holds_fore_end) / CLOSED_TRANSITION + 1.0;
+        aft.clamp(0.0, 1.0).max(fore.clamp(0.0, 1.0))
+    }
 }
 
 /// Which family of beam degrees of freedom a mode belongs to.
@@ -249,9 +288,13 @@ impl Beam {
         for e in 0..elements {
             let (a, b) = (beam.nodes[e], beam.nodes[e + 1]);
             let mass = element_mass(&structure, items, a, b);
-            let stiffness = taper(0.5 * (a + b));
+            let x = 0.5 * (a + b);
+            let stiffness = taper(x);
+            let closed = structure.closed_fraction(x);
+            let torsion = 1.0 + (structure.closed_torsion_ratio - 1.0) * closed;
+            let warping = 1.0 + (structure.closed_warping_ratio - 1.0) * closed;
             beam.add_vertical_element(e, b - a, &mass, stiffness);
-            beam.add_lateral_element(e, b - a, &mass, stiffness);
+            beam.add_lateral_element(e, b - a, &mass, stiffness, [torsion, warping]);
         }
         beam
     }
@@ -285,10 +328,17 @@ impl Beam {
         scatter(&mut self.vertical_mass, &m, 2 * e);
     }
 
-    fn add_lateral_element(&mut self, e: usize, l: f64, mass: &ElementMass, taper: f64) {
+    fn add_lateral_element(
+        &mut self,
+        e: usize,
+        l: f64,
+        mass: &ElementMass,
+        taper: f64,
+        closed: [f64; 2],
+    ) {
         let s = &self.structure;
         let (ei, kga) = (s.horizontal_bending * taper, s.horizontal_shear * taper);
-        let (gj, eiw) = (s.torsion * taper, s.warping * taper);
+        let (gj, eiw) = (s.torsion * taper * closed[0], s.warping * taper * closed[1]);
         // Local dofs: v1, φ1, θ1, θ'1, v2, φ2, θ2, θ'2.
         let mut k = [[0.0; 8]; 8];
         let mut m = [[0.0; 8]; 8];

@@ -133,18 +133,28 @@ fn lightweight() -> Vec<MassItem> {
 }
 
 /// Full-load deadweight (Table 2, 22 593 t): containers in the holds and stacked on the hatch
-/// covers, their centre 14 m above the keel (2 m below the deck: holds full and deck stacks).
+/// covers, their centre 11.35 m above the keel (heavy boxes low in the holds, light ones on
+/// deck), roll gyradii 8.1–10.5 m (boxes across the full 25 m hold width and over its depth:
+/// B/√12 = 7.2 m across, ~6 m over the stack height).
 fn full_load_deadweight() -> Vec<MassItem> {
     vec![
-        item("cargo, aft holds", 5_000.0, 32.0, 70.0, 14.0, 7.0, 6.5),
-        item("cargo, midship holds", 3_500.0, 70.0, 100.0, 14.0, 7.8, 6.5),
+        item("cargo, aft holds", 5_000.0, 32.0, 70.0, 11.35, 9.45, 6.5),
+        item(
+            "cargo, midship holds",
+            3_500.0,
+            70.0,
+            100.0,
+            11.35,
+            10.53,
+            6.5,
+        ),
         item(
             "cargo, forward holds",
             8_650.0,
             100.0,
             162.0,
-            14.0,
-            6.0,
+            11.35,
+            8.1,
             6.5,
         ),
         item(
@@ -174,8 +184,9 @@ fn full_load_deadweight() -> Vec<MassItem> {
 }
 
 /// Ballast deadweight (Table 2, 11 783.5 t): no cargo, 11 250 t of ballast water. Part of it is
-/// held midship (double bottom and lower wing tanks, 60–115 m), most in the wing and hopper tanks
-/// alongside the first and last holds (32–48 m and 128–144 m, near 0.2 Lbp and 0.8 Lbp, where the
+/// held midship (double bottom and lower wing tanks, 60–115 m, centre 1.5 m above the keel), most
+/// in the wing and hopper tanks alongside the first and last holds, filled up into the upper wing
+/// tanks (centre 12.13 m; 32–48 m and 128–144 m, near 0.2 Lbp and 0.8 Lbp, where the
 /// 1st torsion mode twists and the 2nd has its nodes) and in deep tanks at the ends of the
 /// cargo space: this gives the ballast condition roll inertia where the 1-node torsion mode has
 /// its amplitude, while keeping the longitudinal mass distribution that sets the vertical modes.
@@ -195,7 +206,7 @@ fn ballast_deadweight() -> Vec<MassItem> {
             1_531.0,
             65.0,
             110.0,
-            4.56,
+            1.5,
             13.0,
             4.0,
         ),
@@ -204,7 +215,7 @@ fn ballast_deadweight() -> Vec<MassItem> {
             3_212.0,
             32.0,
             48.0,
-            6.0,
+            12.13,
             12.8,
             3.0,
         ),
@@ -213,7 +224,7 @@ fn ballast_deadweight() -> Vec<MassItem> {
             1_757.0,
             128.0,
             144.0,
-            6.0,
+            12.13,
             12.8,
             3.0,
         ),
