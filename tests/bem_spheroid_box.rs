@@ -98,14 +98,7 @@ fn box_added_mass_converges_under_refinement() {
 fn box_free_terms_are_the_fluid_solid_angle() {
     let model = box_model(4, false);
     let a = lu(&model);
-    for (node, p) in model.mesh.nodes.iter().enumerate() {
-        let on_faces = usize::from(p[0].abs() == 1.0)
-            + usize::from(p[1].abs() == 0.5)
-            + usize::from(p[2].abs() == 0.5);
-        let expected = [f64::NAN, 0.5, 0.75, 0.875][on_faces];
-        let c = a.free_terms[node].expect("every node is collocated in unbounded fluid");
-        assert!((c - expected).abs() < 2e-6, "node {node} at {p:?}: c = {c}");
-    }
+    assert_box_free_terms(&model, &a);
 }
 
 /// The floating box (−1 ≤ z ≤ 0): the free term comes from the box closed by its mirror image

@@ -28,14 +28,7 @@ fn triangulated_box_has_the_exact_free_terms() {
     let shape = bodies::translation_shape(&mesh, [0.0, 0.0, 1.0]);
     let model = model(mesh, None, vec![shape]);
     let a = lu(&model);
-    for (node, p) in model.mesh.nodes.iter().enumerate() {
-        let on_faces = usize::from(p[0].abs() == 1.0)
-            + usize::from(p[1].abs() == 0.5)
-            + usize::from(p[2].abs() == 0.5);
-        let expected = [f64::NAN, 0.5, 0.75, 0.875][on_faces];
-        let c = a.free_terms[node].unwrap();
-        assert!((c - expected).abs() < 2e-6, "node {node} at {p:?}: c = {c}");
-    }
+    assert_box_free_terms(&model, &a);
 }
 
 /// Study (triangulated cubed sphere, 12·d² triangles, R = 1, relative error):

@@ -56,3 +56,17 @@ pub fn lu(model: &Model) -> AddedMass {
 pub fn relative_error(value: f64, exact: f64) -> f64 {
     (value - exact).abs() / exact.abs()
 }
+
+/// Asserts the free term of every node of the 2 m × 1 m × 1 m box centred at the origin in
+/// unbounded fluid: the fluid's share of a small sphere, ½ on a face, ¾ on an edge, ⅞ at a
+/// corner, within 2e-6 (the box studies' worst node).
+pub fn assert_box_free_terms(model: &Model, a: &AddedMass) {
+    for (node, p) in model.mesh.nodes.iter().enumerate() {
+        let on_faces = usize::from(p[0].abs() == 1.0)
+            + usize::from(p[1].abs() == 0.5)
+            + usize::from(p[2].abs() == 0.5);
+        let expected = [f64::NAN, 0.5, 0.75, 0.875][on_faces];
+        let c = a.free_terms[node].expect("every node is collocated in unbounded fluid");
+        assert!((c - expected).abs() < 2e-6, "node {node} at {p:?}: c = {c}");
+    }
+}
