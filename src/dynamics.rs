@@ -15,26 +15,73 @@
 //! (under-, critically and over-damped alike). The propagators are cached per step size, so a
 //! fixed-step run costs a few multiplications per mode and step.
 
-use std::fmt;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector, Matrix4};
+use thiserror::Error;
 
 use crate::bem;
 use crate::model::Model;
 use crate::wet;
 
-/// Why a simulator could not be built or driven: the message names the item and what is wrong.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DynamicsError(pub String);
-
-impl fmt::Display for DynamicsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Why a simulator could not be built or driven: each variant names the item and the value.
+/// Vector entries are numbered from 1, as in the FMU's variables.
+#[derive(Debug, Error)]
+pub enum DynamicsError {
+    #[error("the structure has no modes")]
+    NoModes,
+    #[error("{stiffnesses} generalized stiffnesses for {modes} modes")]
+    StiffnessCount { stiffnesses: usize, modes: usize },
+    #[error("the added-mass matrix is {}×{} for {modes} modes", .shape.0, .shape.1)]
+    AddedMassShape { shape: (usize, usize), modes: usize },
+    #[error("the reference density {density} kg/m3 is not positive")]
+    ReferenceDensity { density: f64 },
+    #[error("added mass: {0}")]
+    AddedMass(bem::BemError),
+    #[error("rho = {rho} kg/m3 is not a positive density")]
+    Density { rho: f64 },
+    /// A vector (`zeta`, `p_start`, `pdot_start`, `f`, `df/dt`) of the wrong length.
+    #[error("{name} has {values} values for {modes} modes")]
+    Length {
+        name: &'static str,
+        values: usize,
+        modes: usize,
+    },
+    #[error("{name}[{index}] = {value} is not finite")]
+    NonFinite {
+        name: &'static str,
+        index: usize,
+        value: f64,
+    },
+    #[error("zeta[{index}] = {value} is outside 0..={MAX_ZETA:e}")]
+    Zeta { index: usize, value: f64 },
+    #[error("wet analysis: {0}")]
+    WetAnalysis(wet::WetError),
+    #[error("no finite step map for a wet mode of ω = {omega} rad/s, ζ = {zeta} over h = {h} s")]
+    StepMap { omega: f64, zeta: f64, h: f64 },
+    #[error("the start time {time} s is not finite")]
+    StartTime { time: f64 },
+    #[error("the time {time} s is not finite")]
+    Time { time: f64 },
+    #[error("the step size {h} s is not positive")]
+    StepSize { h: f64 },
+    #[error("the state has no motion (taken before the simulation started)")]
+    NoMotion,
+    #[error("the state has {coordinates} wet coordinates for {modes} modes")]
+    StateSize { coordinates: usize, modes: usize },
+    #[error("not a serialized wetmodes state (wrong leading bytes)")]
+    NotAState,
+    #[error("serialized state version {version}, this wetmodes reads version {STATE_VERSION}")]
+    StateVersion { version: u32 },
+    #[error("the serialized state belongs to another FMU (guid {theirs}, this one is {ours})")]
+    ForeignState { theirs: String, ours: String },
+    #[error("corrupt serialized state (motion flag {flag})")]
+    MotionFlag { flag: u8 },
+    #[error("corrupt serialized state (bad length)")]
+    BadLength,
+    #[error("truncated serialized state")]
+    Truncated,
 }
-
-impl std::error::Error for DynamicsError {}
 
 /// The structure in its fluid, independent of the simulation parameters: the dry generalized
 /// masses and stiffnesses and the added mass at a reference density. A is linear in ρ, so the
@@ -58,25 +105,24 @@ impl Structure {
     ) -> Result<Structure, DynamicsError> {
         let m = generalized_masses.len();
         if m == 0 {
-            return Err(DynamicsError("the structure has no modes".to_string()));
+            return Err(DynamicsError::NoModes);
         }
         if generalized_stiffnesses.len() != m {
-            return Err(DynamicsError(format!(
-                "{} generalized stiffnesses for {m} modes",
-                generalized_stiffnesses.len()
-            )));
+            return Err(DynamicsError::StiffnessCount {
+                stiffnesses: generalized_stiffnesses.len(),
+                modes: m,
+            });
         }
         if added_mass.nrows() != m || added_mass.ncols() != m {
-            return Err(DynamicsError(format!(
-                "the added-mass matrix is {}×{} for {m} modes",
-                added_mass.nrows(),
-                added_mass.ncols()
-            )));
+            return Err(DynamicsError::AddedMassShape {
+                shape: added_mass.shape(),
+                modes: m,
+            });
         }
         if !(reference_density.is_finite() && reference_density > 0.0) {
-            return Err(DynamicsError(format!(
-                "the reference density {reference_density} kg/m3 is not positive"
-            )));
+            return Err(DynamicsError::ReferenceDensity {
+                density: reference_density,
+            });
         }
         Ok(Structure {
             generalized_masses,
@@ -88,8 +134,8 @@ impl Structure {
 
     /// Computes the added mass of the model's dry modes in its fluid by the BEM.
     pub fn from_model(model: &Model, options: &bem::Options) -> Result<Structure, DynamicsError> {
-        let added = bem::generalized_added_mass(model, options)
-            .map_err(|e| DynamicsError(format!("added mass: {e}")))?;
+        let added =
+            bem::generalized_added_mass(model, options).map_err(DynamicsError::AddedMass)?;
         Structure::new(
             model.generalized_masses(),
             model.generalized_stiffnesses(),
@@ -150,10 +196,7 @@ impl Parameters {
 
     fn check(&self, m: usize) -> Result<(), DynamicsError> {
         if !(self.rho.is_finite() && self.rho > 0.0) {
-            return Err(DynamicsError(format!(
-                "rho = {} kg/m3 is not a positive density",
-                self.rho
-            )));
+            return Err(DynamicsError::Density { rho: self.rho });
         }
         for (name, values) in [
             ("zeta", &self.zeta),
@@ -161,25 +204,25 @@ impl Parameters {
             ("pdot_start", &self.pdot_start),
         ] {
             if values.len() != m {
-                return Err(DynamicsError(format!(
-                    "{name} has {} values for {m} modes",
-                    values.len()
-                )));
+                return Err(DynamicsError::Length {
+                    name,
+                    values: values.len(),
+                    modes: m,
+                });
             }
             if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-                return Err(DynamicsError(format!(
-                    "{name}[{}] = {} is not finite",
-                    i + 1,
-                    values[i]
-                )));
+                return Err(DynamicsError::NonFinite {
+                    name,
+                    index: i + 1,
+                    value: values[i],
+                });
             }
         }
         if let Some(i) = self.zeta.iter().position(|z| !(0.0..=MAX_ZETA).contains(z)) {
-            return Err(DynamicsError(format!(
-                "zeta[{}] = {} is outside 0..={MAX_ZETA:e}",
-                i + 1,
-                self.zeta[i]
-            )));
+            return Err(DynamicsError::Zeta {
+                index: i + 1,
+                value: self.zeta[i],
+            });
         }
         Ok(())
     }
@@ -214,7 +257,7 @@ impl WetModes {
             &structure.generalized_stiffnesses,
             &added_mass,
         )
-        .map_err(|e| DynamicsError(format!("wet analysis: {e}")))?;
+        .map_err(DynamicsError::WetAnalysis)?;
         let mut total_mass = added_mass.clone();
         for (r, a) in structure.generalized_masses.iter().enumerate() {
             total_mass[(r, r)] += a;
@@ -263,10 +306,7 @@ impl Propagator {
         let scaled = system * h;
         let e = scaled.exp();
         if !(scaled.iter().all(|v| v.is_finite()) && e.iter().all(|v| v.is_finite())) {
-            return Err(DynamicsError(format!(
-                "no finite step map for a wet mode of ω = {omega} rad/s, ζ = {zeta} over \
-                 h = {h} s"
-            )));
+            return Err(DynamicsError::StepMap { omega, zeta, h });
         }
         Ok(Propagator {
             rows: [
@@ -338,32 +378,26 @@ impl State {
     ) -> Result<(State, &'a [u8]), DynamicsError> {
         let mut reader = Reader { bytes };
         if reader.take(STATE_MAGIC.len())? != STATE_MAGIC {
-            return Err(DynamicsError(
-                "not a serialized wetmodes state (wrong leading bytes)".to_string(),
-            ));
+            return Err(DynamicsError::NotAState);
         }
         let version = u32::from_le_bytes(reader.array()?);
         if version != STATE_VERSION {
-            return Err(DynamicsError(format!(
-                "serialized state version {version}, this wetmodes reads version {STATE_VERSION}"
-            )));
+            return Err(DynamicsError::StateVersion { version });
         }
         let identity_len = reader.length()?;
         let theirs = reader.take(identity_len)?;
         if theirs != identity.as_bytes() {
-            return Err(DynamicsError(format!(
-                "the serialized state belongs to another FMU (guid {}, this one is {identity})",
-                String::from_utf8_lossy(theirs)
-            )));
+            return Err(DynamicsError::ForeignState {
+                theirs: String::from_utf8_lossy(theirs).into_owned(),
+                ours: identity.to_string(),
+            });
         }
         let m = reader.length()?;
         let has_motion = match reader.take(1)?[0] {
             0 => false,
             1 => true,
             other => {
-                return Err(DynamicsError(format!(
-                    "corrupt serialized state (motion flag {other})"
-                )));
+                return Err(DynamicsError::MotionFlag { flag: other });
             }
         };
         let rho = reader.f64()?;
@@ -400,7 +434,7 @@ struct Reader<'a> {
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize) -> Result<&'a [u8], DynamicsError> {
         if self.bytes.len() < n {
-            return Err(DynamicsError("truncated serialized state".to_string()));
+            return Err(DynamicsError::Truncated);
         }
         let (head, tail) = self.bytes.split_at(n);
         self.bytes = tail;
@@ -418,7 +452,7 @@ impl<'a> Reader<'a> {
         usize::try_from(n)
             .ok()
             .filter(|&n| n <= self.bytes.len())
-            .ok_or_else(|| DynamicsError("corrupt serialized state (bad length)".to_string()))
+            .ok_or(DynamicsError::BadLength)
     }
 
     fn f64(&mut self) -> Result<f64, DynamicsError> {
@@ -458,9 +492,7 @@ impl Simulator {
         let m = structure.mode_count();
         parameters.check(m)?;
         if !start_time.is_finite() {
-            return Err(DynamicsError(format!(
-                "the start time {start_time} s is not finite"
-            )));
+            return Err(DynamicsError::StartTime { time: start_time });
         }
         let wet = WetModes::new(&structure, &parameters)?;
         let q = (&wet.projection * DVector::from_column_slice(&parameters.p_start))
@@ -556,20 +588,20 @@ impl Simulator {
         Ok(())
     }
 
-    fn check_vector(&self, name: &str, values: &[f64]) -> Result<(), DynamicsError> {
+    fn check_vector(&self, name: &'static str, values: &[f64]) -> Result<(), DynamicsError> {
         if values.len() != self.mode_count() {
-            return Err(DynamicsError(format!(
-                "{name} has {} values for {} modes",
-                values.len(),
-                self.mode_count()
-            )));
+            return Err(DynamicsError::Length {
+                name,
+                values: values.len(),
+                modes: self.mode_count(),
+            });
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err(DynamicsError(format!(
-                "{name}[{}] = {} is not finite",
-                i + 1,
-                values[i]
-            )));
+            return Err(DynamicsError::NonFinite {
+                name,
+                index: i + 1,
+                value: values[i],
+            });
         }
         Ok(())
     }
@@ -590,7 +622,7 @@ impl Simulator {
     /// point is the time, not a running sum of step sizes.
     pub fn set_time(&mut self, time: f64) -> Result<(), DynamicsError> {
         if !time.is_finite() {
-            return Err(DynamicsError(format!("the time {time} s is not finite")));
+            return Err(DynamicsError::Time { time });
         }
         self.time = time;
         Ok(())
@@ -600,9 +632,7 @@ impl Simulator {
     /// t + h and the force f + ḟ h.
     pub fn step(&mut self, h: f64) -> Result<(), DynamicsError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(DynamicsError(format!(
-                "the step size {h} s is not positive"
-            )));
+            return Err(DynamicsError::StepSize { h });
         }
         let slot = self.propagators_for(h)?;
         let propagators = &self.propagators[slot].1;
@@ -710,15 +740,13 @@ impl Simulator {
         let m = self.mode_count();
         state.parameters.check(m)?;
         let Some((q, qdot)) = &state.motion else {
-            return Err(DynamicsError(
-                "the state has no motion (taken before the simulation started)".to_string(),
-            ));
+            return Err(DynamicsError::NoMotion);
         };
         if q.len() != m || qdot.len() != m {
-            return Err(DynamicsError(format!(
-                "the state has {} wet coordinates for {m} modes",
-                q.len()
-            )));
+            return Err(DynamicsError::StateSize {
+                coordinates: q.len(),
+                modes: m,
+            });
         }
         if state.parameters != self.parameters {
             self.wet = WetModes::new(&self.structure, &state.parameters)?;

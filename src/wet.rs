@@ -6,9 +6,8 @@
 //! symmetric-definite generalized eigenproblem: with the Cholesky factor a + A = L Lᵀ it becomes
 //! the ordinary symmetric eigenproblem (L⁻¹ c L⁻ᵀ) v = ω² v, and p = L⁻ᵀ v.
 
-use std::fmt;
-
 use nalgebra::DMatrix;
+use thiserror::Error;
 
 use crate::model::DryMode;
 
@@ -34,17 +33,35 @@ pub struct WetAnalysis {
     pub dominant: Vec<DominantMode>,
 }
 
-/// Why the wet analysis failed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct WetError(pub String);
-
-impl fmt::Display for WetError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Why the wet analysis failed. Modes are numbered from 1.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum WetError {
+    #[error(
+        "inconsistent sizes: {masses} generalized masses, {stiffnesses} stiffnesses, added mass \
+         {}×{}",
+        .added_mass.0,
+        .added_mass.1
+    )]
+    Sizes {
+        masses: usize,
+        stiffnesses: usize,
+        added_mass: (usize, usize),
+    },
+    #[error("no modes")]
+    NoModes,
+    #[error("mode {mode}: generalized mass {mass} is not positive")]
+    Mass { mode: usize, mass: f64 },
+    #[error("mode {mode}: generalized stiffness {stiffness} is negative or not finite")]
+    Stiffness { mode: usize, stiffness: f64 },
+    #[error("the added-mass matrix has non-finite entries")]
+    NonFiniteAddedMass,
+    #[error("the total generalized mass a + A is not positive definite")]
+    NotPositiveDefinite,
+    #[error(
+        "wet mode {mode} has ω² = {omega_squared} < 0: the stiffness is not positive semi-definite"
+    )]
+    NegativeStiffness { mode: usize, omega_squared: f64 },
 }
-
-impl std::error::Error for WetError {}
 
 /// Solves c p = ω² (a + A) p for the wet frequencies and modes.
 ///
@@ -57,16 +74,14 @@ pub fn analyze(
 ) -> Result<WetAnalysis, WetError> {
     let m = generalized_masses.len();
     if generalized_stiffnesses.len() != m || added_mass.nrows() != m || added_mass.ncols() != m {
-        return Err(WetError(format!(
-            "inconsistent sizes: {} generalized masses, {} stiffnesses, added mass {}×{}",
-            m,
-            generalized_stiffnesses.len(),
-            added_mass.nrows(),
-            added_mass.ncols()
-        )));
+        return Err(WetError::Sizes {
+            masses: m,
+            stiffnesses: generalized_stiffnesses.len(),
+            added_mass: added_mass.shape(),
+        });
     }
     if m == 0 {
-        return Err(WetError("no modes".to_string()));
+        return Err(WetError::NoModes);
     }
     for (r, (&a, &c)) in generalized_masses
         .iter()
@@ -74,22 +89,20 @@ pub fn analyze(
         .enumerate()
     {
         if !(a.is_finite() && a > 0.0) {
-            return Err(WetError(format!(
-                "mode {}: generalized mass {a} is not positive",
-                r + 1
-            )));
+            return Err(WetError::Mass {
+                mode: r + 1,
+                mass: a,
+            });
         }
         if !(c.is_finite() && c >= 0.0) {
-            return Err(WetError(format!(
-                "mode {}: generalized stiffness {c} is negative or not finite",
-                r + 1
-            )));
+            return Err(WetError::Stiffness {
+                mode: r + 1,
+                stiffness: c,
+            });
         }
     }
     if added_mass.iter().any(|x| !x.is_finite()) {
-        return Err(WetError(
-            "the added-mass matrix has non-finite entries".to_string(),
-        ));
+        return Err(WetError::NonFiniteAddedMass);
     }
 
     let mut total_mass = added_mass.clone();
@@ -98,9 +111,7 @@ pub fn analyze(
     }
     // Only the symmetric part is meaningful (A is symmetric up to discretization error).
     let total_mass = (&total_mass + total_mass.transpose()) * 0.5;
-    let cholesky = total_mass.cholesky().ok_or_else(|| {
-        WetError("the total generalized mass a + A is not positive definite".to_string())
-    })?;
+    let cholesky = total_mass.cholesky().ok_or(WetError::NotPositiveDefinite)?;
     let l = cholesky.l();
     let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
         generalized_stiffnesses,
@@ -128,10 +139,10 @@ pub fn analyze(
         // c is positive semi-definite, so ω² ≥ 0 exactly; a negative value is round-off of a
         // rigid-body mode and is only accepted at that size.
         if lambda < -1e-9 * largest {
-            return Err(WetError(format!(
-                "wet mode {} has ω² = {lambda} < 0: the stiffness is not positive semi-definite",
-                j + 1
-            )));
+            return Err(WetError::NegativeStiffness {
+                mode: j + 1,
+                omega_squared: lambda,
+            });
         }
         frequencies_hz.push(lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
         let v = eigen.eigenvectors.column(k).into_owned();
@@ -262,7 +273,8 @@ mod tests {
     fn an_indefinite_total_mass_is_rejected() {
         let added = DMatrix::from_row_slice(2, 2, &[0.0, 5.0, 5.0, 0.0]);
         let err = analyze(&[1.0, 1.0], &[1.0, 1.0], &added).unwrap_err();
-        assert!(err.0.contains("not positive definite"), "{err}");
+        assert_eq!(err, WetError::NotPositiveDefinite);
+        assert!(err.to_string().contains("not positive definite"), "{err}");
     }
 
     #[test]

@@ -44,6 +44,11 @@ fn a_tolerance_outside_zero_one_is_an_error() {
             ..Options::default()
         };
         let error = bem::generalized_added_mass(&model, &options).unwrap_err();
-        assert!(error.0.contains("relative tolerance"), "{error}");
+        assert!(
+            matches!(error, bem::BemError::Tolerance { tolerance }
+                if tolerance.to_bits() == relative_tolerance.to_bits()),
+            "{error}"
+        );
+        assert!(error.to_string().contains("relative tolerance"), "{error}");
     }
 }

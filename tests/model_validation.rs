@@ -476,3 +476,56 @@ fn the_bem_rejects_a_model_changed_after_validation() {
         "{error}"
     );
 }
+
+/// The errors are typed: a caller matches the variant and reads the item and the value, not the
+/// text (the messages above are what a user reads).
+#[test]
+fn rejections_are_typed_variants_carrying_the_item() {
+    use wetmodes::model::{Invalid, ModelErrorKind};
+    let invalid = |fluid: Fluid, mesh: Mesh, modes: Vec<DryMode>| -> Invalid {
+        let error = Model::new(
+            "test.json",
+            "box".to_string(),
+            String::new(),
+            fluid,
+            mesh,
+            modes,
+        )
+        .unwrap_err();
+        assert_eq!(error.origin, "test.json");
+        match error.kind {
+            ModelErrorKind::Invalid(invalid) => invalid,
+            other => panic!("not a validation error: {other}"),
+        }
+    };
+    let mut mesh = floating_box();
+    mesh.panels[2][1] = 42;
+    let modes = vec![heave(&mesh)];
+    assert_eq!(
+        invalid(floating(), mesh, modes),
+        Invalid::NodeOutOfRange {
+            panel: 2,
+            nodes: [3, 42, 6, 2],
+            node: 42,
+            count: 8
+        }
+    );
+    let mesh = floating_box();
+    let mut mode = heave(&mesh);
+    mode.generalized_mass = 0.0;
+    assert_eq!(
+        invalid(floating(), mesh, vec![mode]),
+        Invalid::GeneralizedMass {
+            mode: 1,
+            name: "heave".to_string(),
+            mass: 0.0
+        }
+    );
+    let mut value = floating_json();
+    value["version"] = 2.into();
+    let error = Model::from_json(&value.to_string(), "ship.json").unwrap_err();
+    assert!(matches!(
+        error.kind,
+        ModelErrorKind::UnsupportedVersion { found: 2 }
+    ));
+}

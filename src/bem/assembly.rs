@@ -451,11 +451,11 @@ pub(crate) fn assemble(
                     };
                     let diagonal = free_term - h(node);
                     if !(diagonal.is_finite() && diagonal > 0.0) {
-                        return Err(BemError(format!(
-                            "node {node} at {:?}: the collocation equation has diagonal \
-                             {diagonal:e} (degenerate panels around the node?)",
-                            mesh.nodes[node]
-                        )));
+                        return Err(BemError::Diagonal {
+                            node,
+                            position: mesh.nodes[node],
+                            diagonal,
+                        });
                     }
                     let n = target.unknowns;
                     let matrix_rows = block.matrices[t].as_deref_mut().expect("rows of target");

@@ -20,13 +20,13 @@ mod quadrature;
 mod solve;
 mod symmetry;
 
-use std::fmt;
 use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::DMatrix;
+use thiserror::Error;
 
-use crate::model::{Mesh, Model};
+use crate::model::{Mesh, Model, ModelError};
 
 /// A sink for progress messages of long computations (the CLI prints them on stderr, the FMU
 /// sends them to the master's logger).
@@ -93,16 +93,36 @@ pub struct AddedMass {
 }
 
 /// Why the BEM could not produce an added-mass matrix.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BemError(pub String);
-
-impl fmt::Display for BemError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+#[derive(Debug, Error)]
+pub enum BemError {
+    /// The model breaks an invariant (its fields are public and may have been changed by hand).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error("the iterative solver's relative tolerance must lie in (0, 1), not {tolerance:e}")]
+    Tolerance { tolerance: f64 },
+    #[error("model \"{model}\": every node lies on the free surface, nothing is wetted")]
+    NothingWetted { model: String },
+    /// The row of the collocation equation at a node has a zero, negative or non-finite diagonal.
+    #[error(
+        "node {node} at {position:?}: the collocation equation has diagonal {diagonal:e} \
+         (degenerate panels around the node?)"
+    )]
+    Diagonal {
+        node: usize,
+        position: [f64; 3],
+        diagonal: f64,
+    },
+    #[error("GMRES did not reach the relative residual {tolerance:e} in {products} iterations")]
+    NotConverged { tolerance: f64, products: usize },
+    #[error("GMRES: non-finite residual (singular collocation system)")]
+    NonFiniteResidual,
+    #[error(
+        "GMRES: breakdown with a zero or non-finite Hessenberg entry (singular collocation system)"
+    )]
+    Breakdown,
+    #[error("model \"{model}\": the collocation system is singular (non-finite potentials)")]
+    Singular { model: String },
 }
-
-impl std::error::Error for BemError {}
 
 /// Computes the generalized added-mass matrix A of the model's dry modes in its fluid.
 ///
@@ -116,17 +136,14 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     };
     // The fields of a Model are public; a model changed by hand must not index out of bounds
     // here (validation of a 10 000-panel mesh takes ~10 ms).
-    model
-        .validate(&format!("model \"{}\"", model.name))
-        .map_err(|e| BemError(e.to_string()))?;
+    model.validate(&format!("model \"{}\"", model.name))?;
     let mesh = &model.mesh;
     let modes = &model.modes;
     if let Solver::Iterative { relative_tolerance } = options.solver {
         if !(relative_tolerance > 0.0 && relative_tolerance < 1.0) {
-            return Err(BemError(format!(
-                "the iterative solver's relative tolerance must lie in (0, 1), not \
-                 {relative_tolerance:e}"
-            )));
+            return Err(BemError::Tolerance {
+                tolerance: relative_tolerance,
+            });
         }
     }
     let free_surface_z = model.fluid.free_surface_z;
@@ -212,10 +229,9 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     };
 
     if order.is_empty() {
-        return Err(BemError(format!(
-            "model \"{}\": every node lies on the free surface, nothing is wetted",
-            model.name
-        )));
+        return Err(BemError::NothingWetted {
+            model: model.name.clone(),
+        });
     }
     say(&format!(
         "BEM: assembling {} collocation equations over {} panels for {m} modes{}",
@@ -268,10 +284,9 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     }
     timings.solve_s = start.elapsed().as_secs_f64();
     if potentials.iter().any(|v| !v.is_finite()) {
-        return Err(BemError(format!(
-            "model \"{}\": the collocation system is singular (non-finite potentials)",
-            model.name
-        )));
+        return Err(BemError::Singular {
+            model: model.name.clone(),
+        });
     }
 
     // A_kr = −ρ Σ_j W_jk φ_jr.

@@ -78,9 +78,7 @@ fn gmres_with(
         for (j, &target) in targets.iter().enumerate() {
             let beta = residual.col(j).norm_l2();
             if !beta.is_finite() {
-                return Err(BemError(
-                    "GMRES: non-finite residual (singular collocation system)".to_string(),
-                ));
+                return Err(BemError::NonFiniteResidual);
             }
             if beta <= target {
                 continue;
@@ -106,10 +104,10 @@ fn gmres_with(
                 break;
             }
             if products >= max_products {
-                return Err(BemError(format!(
-                    "GMRES did not reach the relative residual {tolerance:e} in \
-                     {max_products} iterations"
-                )));
+                return Err(BemError::NotConverged {
+                    tolerance,
+                    products: max_products,
+                });
             }
             let mut krylov = Mat::<f64>::zeros(n, active.len());
             for (c, &a) in active.iter().enumerate() {
@@ -151,11 +149,7 @@ fn gmres_with(
                 let (a0, a1) = (h[step], h[step + 1]);
                 let rho = a0.hypot(a1);
                 if !(rho.is_finite() && rho > 0.0) {
-                    return Err(BemError(
-                        "GMRES: breakdown with a zero or non-finite Hessenberg entry (singular \
-                         collocation system)"
-                            .to_string(),
-                    ));
+                    return Err(BemError::Breakdown);
                 }
                 let (cs, sn) = (a0 / rho, a1 / rho);
                 h[step] = rho;
@@ -227,9 +221,14 @@ mod tests {
         let (n, m) = (40, 2);
         let (matrix, rhs) = system(n, m);
         let err = gmres_with(&matrix, &rhs, n, m, 1e-14, 2, 4).unwrap_err();
-        assert!(err.0.contains("did not reach"), "{err}");
+        assert!(matches!(err, BemError::NotConverged { .. }), "{err}");
+        assert!(err.to_string().contains("did not reach"), "{err}");
         let zero = vec![0.0; n * n];
         let err = gmres(&zero, &rhs, n, m, 1e-8).unwrap_err();
-        assert!(err.0.contains("singular"), "{err}");
+        assert!(
+            matches!(err, BemError::NonFiniteResidual | BemError::Breakdown),
+            "{err}"
+        );
+        assert!(err.to_string().contains("singular"), "{err}");
     }
 }

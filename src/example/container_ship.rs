@@ -21,11 +21,11 @@ pub mod loading;
 pub mod mesh;
 pub mod paper;
 
-use std::fmt;
-
 pub use loading::Condition;
 
-use crate::model::{Fluid, Model};
+use thiserror::Error;
+
+use crate::model::{Fluid, Model, ModelError};
 
 /// How fine the wetted-surface mesh is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -71,17 +71,33 @@ impl MeshDensity {
 /// The number of beam elements over Lbp (2.85 m each); see the convergence notes in the tests.
 pub const BEAM_ELEMENTS: usize = 60;
 
-/// Why the container ship could not be generated.
-#[derive(Clone, Debug, PartialEq)]
-pub struct GenerateError(pub String);
-
-impl fmt::Display for GenerateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "container ship: {}", self.0)
-    }
+/// Why the container ship could not be generated (or compared with the paper).
+#[derive(Debug, Error)]
+pub enum GenerateError {
+    #[error("container ship: the hull does not float the {condition} condition's {tonnes} t")]
+    DoesNotFloat {
+        condition: &'static str,
+        tonnes: f64,
+    },
+    #[error("container ship: the beam mass matrix is not positive definite")]
+    BeamMass,
+    #[error(
+        "container ship: expected 2 vertical and 3 lateral rigid-body modes, found {vertical} \
+         and {lateral}"
+    )]
+    RigidModes { vertical: usize, lateral: usize },
+    #[error("container ship: the beam has only {found} flexible modes")]
+    TooFewModes { found: usize },
+    #[error("container ship: {0}")]
+    Model(ModelError),
+    /// A mode of the paper's tables without a counterpart in the model.
+    #[error("the model has no mode {order} of the {family:?} family (for the paper's {label})")]
+    NoMatchingMode {
+        order: usize,
+        family: beam::Family,
+        label: &'static str,
+    },
 }
-
-impl std::error::Error for GenerateError {}
 
 /// The even-keel draught of a condition in m: the design draught for full load, the draught
 /// whose displacement is the condition's weight for ballast.
@@ -89,11 +105,10 @@ pub fn draught(condition: Condition) -> Result<f64, GenerateError> {
     match condition {
         Condition::FullLoad => Ok(hull::DESIGN_DRAUGHT),
         Condition::Ballast => hydrostatics::draught_for(condition.total_mass()).ok_or_else(|| {
-            GenerateError(format!(
-                "the hull does not float the {} condition's {} t",
-                condition.name(),
-                condition.total_mass() / 1000.0
-            ))
+            GenerateError::DoesNotFloat {
+                condition: condition.name(),
+                tonnes: condition.total_mass() / 1000.0,
+            }
         }),
     }
 }
@@ -110,9 +125,7 @@ pub fn generate(condition: Condition, density: MeshDensity) -> Result<Model, Gen
     let draught = draught(condition)?;
     let mesh = mesh::wetted_surface(draught, density.resolution(condition));
     let beam = beam(condition);
-    let modes = beam
-        .modes(dry_modes::MODE_COUNT, dry_modes::GENERALIZED_MASS)
-        .map_err(GenerateError)?;
+    let modes = beam.modes(dry_modes::MODE_COUNT, dry_modes::GENERALIZED_MASS)?;
     let dry = dry_modes::dry_modes(&beam, &modes, &mesh, draught);
     let description = format!(
         "171 m container ship (Lbp 171 m, B 28 m, D 16.1 m) of Ergin & Uğurlu's hydroelastic \
@@ -137,5 +150,5 @@ pub fn generate(condition: Condition, density: MeshDensity) -> Result<Model, Gen
         mesh,
         dry,
     )
-    .map_err(|e| GenerateError(e.to_string()))
+    .map_err(GenerateError::Model)
 }

@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, mpsc};
 use std::time::Instant;
 
 use crate::bem::{self, Progress};
-use crate::dynamics::{MAX_ZETA, Parameters, Simulator, State, Structure};
+use crate::dynamics::{DynamicsError, MAX_ZETA, Parameters, Simulator, State, Structure};
 
 use super::resources::BundledModel;
 use super::types::{Category, Logger, Status};
@@ -140,6 +140,14 @@ impl Instance {
         self.phase = Phase::Fatal;
     }
 
+    /// Logs `context: error` and answers the status of [`status_of`] for it.
+    fn fail(&self, context: &str, error: &DynamicsError) -> Status {
+        let status = status_of(error);
+        self.logger
+            .log(status, Category::Error, &format!("{context}{error}"));
+        status
+    }
+
     /// Logs `text` as the reason of an fmi2Error and returns fmi2Error.
     pub fn error(&self, text: &str) -> Status {
         self.logger.log(Status::Error, Category::Error, text);
@@ -255,14 +263,14 @@ impl Instance {
     }
 
     /// The structure (added mass at the model's density) from the process cache, or by the BEM.
-    fn structure(&self) -> Result<Arc<Structure>, String> {
+    fn structure(&self) -> Result<Arc<Structure>, StructureError> {
         if let Some(s) = &self.structure {
             return Ok(s.clone());
         }
         let guid = self.bundled.guid.clone();
         let cached = STRUCTURES
             .lock()
-            .map_err(|_| "the added-mass cache is poisoned".to_string())?
+            .map_err(|_| StructureError::Poisoned)?
             .get_or_insert_with(HashMap::new)
             .get(&guid)
             .cloned();
@@ -301,8 +309,8 @@ impl Instance {
         });
         let structure = match result {
             Ok(Ok(s)) => Arc::new(s),
-            Ok(Err(e)) => return Err(e.to_string()),
-            Err(_) => return Err("the added-mass computation panicked".to_string()),
+            Ok(Err(e)) => return Err(StructureError::Dynamics(e)),
+            Err(_) => return Err(StructureError::Panicked),
         };
         self.progress(&format!(
             "generalized added mass computed in {:.3} s",
@@ -323,11 +331,11 @@ impl Instance {
         };
         let started = Instant::now();
         let mut simulator = Simulator::new(structure, self.parameters.clone(), self.start_time)
-            .map_err(|e| self.error(&format!("cannot start the simulation: {e}")))?;
+            .map_err(|e| self.fail("cannot start the simulation: ", &e))?;
         simulator
             .set_force(&self.force)
             .and_then(|()| simulator.set_force_rate(&self.force_rate))
-            .map_err(|e| self.error(&e.to_string()))?;
+            .map_err(|e| self.fail("", &e))?;
         self.progress(&format!(
             "wet modes for rho = {} kg/m3 computed in {:.6} s: {} Hz",
             self.parameters.rho,
@@ -355,7 +363,7 @@ impl Instance {
             let result = simulator
                 .set_force(&self.force)
                 .and_then(|()| simulator.set_force_rate(&self.force_rate));
-            result.map_err(|e| self.error(&e.to_string()))?;
+            result.map_err(|e| self.fail("", &e))?;
             self.inputs_changed = false;
         }
         Ok(())
@@ -630,7 +638,7 @@ impl Instance {
             .set_time(communication_point)
             .and_then(|()| simulator.step(step_size));
         if let Err(e) = result {
-            return self.error(&format!("fmi2DoStep: {e}"));
+            return self.fail("fmi2DoStep: ", &e);
         }
         // The inputs held after the step are the extrapolated ones, f(tc + h). An input
         // derivative holds for the step it was given for: the next step interpolates only with
@@ -638,7 +646,7 @@ impl Instance {
         self.force.copy_from_slice(simulator.force());
         self.force_rate.fill(0.0);
         if let Err(e) = simulator.set_force_rate(&self.force_rate) {
-            return self.error(&format!("fmi2DoStep: {e}"));
+            return self.fail("fmi2DoStep: ", &e);
         }
         Status::Ok
     }
@@ -728,8 +736,8 @@ impl Instance {
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Status> {
         let fail = |e: String| self.error(&format!("fmi2DeSerializeFMUstate: {e}"));
-        let (state, rest) =
-            State::from_bytes(bytes, &self.bundled.guid).map_err(|e| fail(e.to_string()))?;
+        let (state, rest) = State::from_bytes(bytes, &self.bundled.guid)
+            .map_err(|e| self.fail("fmi2DeSerializeFMUstate: ", &e))?;
         let phase = match rest {
             [code] => Phase::from_code(*code)
                 .filter(|&p| p != Phase::Fatal)
@@ -749,5 +757,52 @@ impl Instance {
             )));
         }
         Ok(Snapshot { phase, state })
+    }
+}
+
+/// Why the added mass of an instance could not be had.
+#[derive(Debug, thiserror::Error)]
+enum StructureError {
+    #[error("the added-mass cache is poisoned")]
+    Poisoned,
+    #[error("the added-mass computation panicked")]
+    Panicked,
+    #[error(transparent)]
+    Dynamics(DynamicsError),
+}
+
+/// The FMI status that answers a failure of the plain-Rust layers below. Every one of them
+/// leaves the instance consistent (a failed call changes no state, a failed initialization moves
+/// the instance to its error phase), so each answers fmi2Error with its message logged; fmi2Fatal
+/// is kept for a panic caught at the C boundary. The match names every variant, so that a new
+/// one has to be placed here.
+fn status_of(error: &DynamicsError) -> Status {
+    use DynamicsError as E;
+    match error {
+        // The structure: the BEM, the wet analysis, the sizes of its parts.
+        E::NoModes
+        | E::StiffnessCount { .. }
+        | E::AddedMassShape { .. }
+        | E::ReferenceDensity { .. }
+        | E::AddedMass(_)
+        | E::WetAnalysis(_)
+        | E::StepMap { .. } => Status::Error,
+        // Parameters, inputs and times the master set.
+        E::Density { .. }
+        | E::Length { .. }
+        | E::NonFinite { .. }
+        | E::Zeta { .. }
+        | E::StartTime { .. }
+        | E::Time { .. }
+        | E::StepSize { .. } => Status::Error,
+        // A state the master handed back.
+        E::NoMotion
+        | E::StateSize { .. }
+        | E::NotAState
+        | E::StateVersion { .. }
+        | E::ForeignState { .. }
+        | E::MotionFlag { .. }
+        | E::BadLength
+        | E::Truncated => Status::Error,
     }
 }

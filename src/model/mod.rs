@@ -9,15 +9,16 @@
 //! [`Model::validate`] before using it, and the BEM validates its input again itself, so no
 //! invariant it relies on (shape counts, node indices) can be broken unnoticed.
 
+mod error;
 mod mesh;
 mod modes;
 mod validate;
 
-use std::fmt;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use error::{Invalid, ModelError, ModelErrorKind};
 pub use mesh::{Mesh, Panel};
 pub use modes::DryMode;
 
@@ -58,23 +59,6 @@ pub struct Model {
     pub modes: Vec<DryMode>,
 }
 
-/// Why a model was rejected. The message names the source (file), the item and what is wrong.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ModelError {
-    /// Where the model came from: a file path, or a description such as "generated model".
-    pub source: String,
-    /// What is wrong, naming the item (e.g. "panel 812 has a repeated node").
-    pub message: String,
-}
-
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.source, self.message)
-    }
-}
-
-impl std::error::Error for ModelError {}
-
 /// The model file exactly as it is written, before validation.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -112,46 +96,42 @@ impl Model {
     /// Checks every invariant of a model (see the module `validate`); `source` names it in the
     /// error.
     pub fn validate(&self, source: &str) -> Result<(), ModelError> {
-        validate::validate(self).map_err(|message| ModelError {
-            source: source.to_string(),
-            message,
+        validate::validate(self).map_err(|invalid| ModelError {
+            origin: source.to_string(),
+            kind: invalid.into(),
         })
     }
 
     /// Parses and validates a model from JSON text. `source` names it in error messages.
     pub fn from_json(text: &str, source: &str) -> Result<Model, ModelError> {
-        let error = |message: String| ModelError {
-            source: source.to_string(),
-            message,
+        let error = |kind: ModelErrorKind| ModelError {
+            origin: source.to_string(),
+            kind,
         };
         // Check format and version first, so that a file of another kind gets that answer
         // rather than a complaint about its first unexpected field.
         let header: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| error(format!("not valid JSON: {e}")))?;
+            serde_json::from_str(text).map_err(|e| error(ModelErrorKind::Json(e)))?;
         match header.get("format").and_then(|f| f.as_str()) {
             Some(FORMAT) => {}
             Some(other) => {
-                return Err(error(format!(
-                    "unknown format \"{other}\" (expected \"{FORMAT}\")"
-                )));
+                return Err(error(ModelErrorKind::UnknownFormat {
+                    found: other.to_string(),
+                }));
             }
             None => {
-                return Err(error(format!(
-                    "missing \"format\": \"{FORMAT}\" (not a wetmodes model file?)"
-                )));
+                return Err(error(ModelErrorKind::MissingFormat));
             }
         }
         match header.get("version").and_then(|v| v.as_u64()) {
             Some(v) if v == u64::from(FORMAT_VERSION) => {}
             Some(v) => {
-                return Err(error(format!(
-                    "unsupported format version {v} (this wetmodes reads version {FORMAT_VERSION})"
-                )));
+                return Err(error(ModelErrorKind::UnsupportedVersion { found: v }));
             }
-            None => return Err(error("missing or non-integer \"version\"".to_string())),
+            None => return Err(error(ModelErrorKind::MissingVersion)),
         }
-        let file: ModelFile = serde_json::from_value(header)
-            .map_err(|e| error(format!("does not match the model format: {e}")))?;
+        let file: ModelFile =
+            serde_json::from_value(header).map_err(|e| error(ModelErrorKind::Schema(e)))?;
         Model::new(
             source,
             file.name,
@@ -166,8 +146,8 @@ impl Model {
     pub fn from_file(path: &Path) -> Result<Model, ModelError> {
         let source = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ModelError {
-            source: source.clone(),
-            message: format!("cannot read the file: {e}"),
+            origin: source.clone(),
+            kind: ModelErrorKind::Read(e),
         })?;
         Model::from_json(&text, &source)
     }

@@ -4,20 +4,20 @@
 
 use std::collections::HashMap;
 
-use super::{Model, mesh::Mesh};
+use super::{Model, error::Invalid, mesh::Mesh};
 use crate::geometry::{angle_degrees, cross, distance, dot, norm, sub};
 
 /// A panel whose two triangles (split along a diagonal) meet at more than this angle is
 /// "strongly warped": a bilinear element then no longer describes the surface it stands for.
-const MAX_WARP_DEGREES: f64 = 30.0;
+pub(super) const MAX_WARP_DEGREES: f64 = 30.0;
 
 /// A panel whose area is below this fraction of its longest edge squared has zero area.
 const MIN_AREA_RATIO: f64 = 1e-8;
 
-/// Checks every invariant the rest of wetmodes relies on; the error is a message naming the item.
-pub(super) fn validate(model: &Model) -> Result<(), String> {
+/// Checks every invariant the rest of wetmodes relies on; the error names the item.
+pub(super) fn validate(model: &Model) -> Result<(), Invalid> {
     if model.name.trim().is_empty() {
-        return Err("the model name is empty".to_string());
+        return Err(Invalid::EmptyName);
     }
     check_fluid(model)?;
     check_mesh_indices(&model.mesh)?;
@@ -31,38 +31,41 @@ pub(super) fn validate(model: &Model) -> Result<(), String> {
     check_modes(model)
 }
 
-fn check_fluid(model: &Model) -> Result<(), String> {
+fn check_fluid(model: &Model) -> Result<(), Invalid> {
     let density = model.fluid.density;
     if !(density.is_finite() && density > 0.0) {
-        return Err(format!(
-            "fluid density {density} kg/m³ is not a positive number"
-        ));
+        return Err(Invalid::Density { density });
     }
     if let Some(z) = model.fluid.free_surface_z
         && !z.is_finite()
     {
-        return Err(format!("free_surface_z {z} is not a finite number"));
+        return Err(Invalid::FreeSurface { z });
     }
     Ok(())
 }
 
-fn check_mesh_indices(mesh: &Mesh) -> Result<(), String> {
+fn check_mesh_indices(mesh: &Mesh) -> Result<(), Invalid> {
     if mesh.panels.is_empty() {
-        return Err("the mesh has no panels".to_string());
+        return Err(Invalid::NoPanels);
     }
     for (i, node) in mesh.nodes.iter().enumerate() {
         if node.iter().any(|x| !x.is_finite()) {
-            return Err(format!("node {i} has a non-finite coordinate {node:?}"));
+            return Err(Invalid::NonFiniteNode {
+                node: i,
+                position: *node,
+            });
         }
     }
     let mut used = vec![false; mesh.nodes.len()];
     for (p, panel) in mesh.panels.iter().enumerate() {
         for &n in panel {
             if n >= mesh.nodes.len() {
-                return Err(format!(
-                    "panel {p} {panel:?} refers to node {n}, but there are only {} nodes",
-                    mesh.nodes.len()
-                ));
+                return Err(Invalid::NodeOutOfRange {
+                    panel: p,
+                    nodes: *panel,
+                    node: n,
+                    count: mesh.nodes.len(),
+                });
             }
             used[n] = true;
         }
@@ -70,20 +73,20 @@ fn check_mesh_indices(mesh: &Mesh) -> Result<(), String> {
         let triangle_distinct = a != b && b != c && a != c;
         let quad_distinct = d != a && d != b && d != c;
         if !triangle_distinct || !(quad_distinct || d == c) {
-            return Err(format!(
-                "panel {p} {panel:?} has a repeated node (only a triangle written as \
-                 [n1, n2, n3, n3] may repeat one)"
-            ));
+            return Err(Invalid::RepeatedNode {
+                panel: p,
+                nodes: *panel,
+            });
         }
     }
     if let Some(n) = used.iter().position(|&u| !u) {
-        return Err(format!("node {n} is not used by any panel"));
+        return Err(Invalid::UnusedNode { node: n });
     }
     Ok(())
 }
 
 /// Two nodes at the same place split the surface into pieces that do not see each other.
-fn check_coincident_nodes(mesh: &Mesh) -> Result<(), String> {
+fn check_coincident_nodes(mesh: &Mesh) -> Result<(), Invalid> {
     let tol = mesh.length_tolerance();
     let mut order: Vec<usize> = (0..mesh.nodes.len()).collect();
     order.sort_by(|&i, &j| mesh.nodes[i][0].total_cmp(&mesh.nodes[j][0]));
@@ -94,18 +97,18 @@ fn check_coincident_nodes(mesh: &Mesh) -> Result<(), String> {
             }
             if distance(mesh.nodes[i], mesh.nodes[j]) <= tol {
                 let (first, second) = (i.min(j), i.max(j));
-                return Err(format!(
-                    "nodes {first} and {second} coincide at {:?}: panels must share nodes, not \
-                     copies of them",
-                    mesh.nodes[first]
-                ));
+                return Err(Invalid::CoincidentNodes {
+                    first,
+                    second,
+                    position: mesh.nodes[first],
+                });
             }
         }
     }
     Ok(())
 }
 
-fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
+fn check_panel_geometry(mesh: &Mesh) -> Result<(), Invalid> {
     for p in 0..mesh.panels.len() {
         let x = mesh.corners(p);
         let triangle = Mesh::is_triangle(&mesh.panels[p]);
@@ -121,7 +124,10 @@ fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
         };
         let area = 0.5 * norm(vector_area);
         if area <= MIN_AREA_RATIO * longest * longest {
-            return Err(format!("panel {p} {:?} has zero area", mesh.panels[p]));
+            return Err(Invalid::ZeroArea {
+                panel: p,
+                nodes: mesh.panels[p],
+            });
         }
         if triangle {
             continue;
@@ -129,12 +135,12 @@ fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
         for i in 0..4 {
             let corner_normal = cross(sub(x[(i + 1) % 4], x[i]), sub(x[(i + 3) % 4], x[i]));
             if dot(corner_normal, vector_area) <= 0.0 {
-                return Err(format!(
-                    "panel {p} {:?} is folded or not convex at its corner {} (node {})",
-                    mesh.panels[p],
-                    i + 1,
-                    mesh.panels[p][i]
-                ));
+                return Err(Invalid::Folded {
+                    panel: p,
+                    nodes: mesh.panels[p],
+                    corner: i + 1,
+                    node: mesh.panels[p][i],
+                });
             }
         }
         let warp = angle_degrees(
@@ -146,35 +152,37 @@ fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
             cross(sub(x[2], x[1]), sub(x[3], x[1])),
         ));
         if warp > MAX_WARP_DEGREES {
-            return Err(format!(
-                "panel {p} {:?} is strongly warped: its two triangles meet at {warp:.1}° \
-                 (at most {MAX_WARP_DEGREES}° allowed)",
-                mesh.panels[p]
-            ));
+            return Err(Invalid::Warped {
+                panel: p,
+                nodes: mesh.panels[p],
+                degrees: warp,
+            });
         }
     }
     Ok(())
 }
 
-fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), String> {
+fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), Invalid> {
     let tol = mesh.length_tolerance();
     for (p, panel) in mesh.panels.iter().enumerate() {
         if panel
             .iter()
             .all(|&n| (mesh.nodes[n][2] - free_surface_z).abs() <= tol)
         {
-            return Err(format!(
-                "panel {p} lies in the free surface z = {free_surface_z} m: a lid or deck is not \
-                 wetted surface"
-            ));
+            return Err(Invalid::InFreeSurface {
+                panel: p,
+                free_surface_z,
+            });
         }
         for &n in panel {
             let z = mesh.nodes[n][2];
             if z > free_surface_z + tol {
-                return Err(format!(
-                    "panel {p} lies above the free surface z = {free_surface_z} m: its node {n} \
-                     is at z = {z} m (the wetted surface ends at the waterline)"
-                ));
+                return Err(Invalid::AboveFreeSurface {
+                    panel: p,
+                    free_surface_z,
+                    node: n,
+                    z,
+                });
             }
         }
     }
@@ -183,7 +191,7 @@ fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), Stri
 
 /// Every edge joins exactly two panels that run along it in opposite directions; only an edge on
 /// the free surface (the waterline) may belong to one panel.
-fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
+fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), Invalid> {
     let tol = mesh.length_tolerance();
     let mut edges: HashMap<(usize, usize), Vec<(usize, bool)>> = HashMap::new();
     for (p, panel) in mesh.panels.iter().enumerate() {
@@ -205,28 +213,27 @@ fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
                     (mesh.nodes[a][2] - z).abs() <= tol && (mesh.nodes[b][2] - z).abs() <= tol
                 });
                 if !on_free_surface {
-                    let hint = match free_surface_z {
-                        Some(_) => "below the free surface: the wetted surface has a hole",
-                        None => "in unbounded fluid the surface must be closed",
-                    };
-                    return Err(format!("edge ({a}, {b}) belongs to panel {p} only, {hint}"));
+                    return Err(Invalid::OpenEdge {
+                        edge: (a, b),
+                        panel: *p,
+                        free_surface: free_surface_z.is_some(),
+                    });
                 }
             }
             [(p, forward_p), (q, forward_q)] => {
                 if forward_p == forward_q {
-                    return Err(format!(
-                        "panels {p} and {q} have inconsistent orientation: both run along their \
-                         common edge ({a}, {b}) in the same direction"
-                    ));
+                    return Err(Invalid::InconsistentOrientation {
+                        first: *p,
+                        second: *q,
+                        edge: (a, b),
+                    });
                 }
             }
             more => {
-                let panels: Vec<usize> = more.iter().map(|(p, _)| *p).collect();
-                return Err(format!(
-                    "edge ({a}, {b}) is shared by {} panels {panels:?}: the surface is not a \
-                     manifold",
-                    panels.len()
-                ));
+                return Err(Invalid::NonManifoldEdge {
+                    edge: (a, b),
+                    panels: more.iter().map(|(p, _)| *p).collect(),
+                });
             }
         }
     }
@@ -237,7 +244,7 @@ fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
 /// if there is one), V = ∫ (z − z₀) n_z dS by the divergence theorem with z₀ on the lid, is
 /// positive when its normals point out of the body into the fluid. Each piece is checked on its
 /// own: two hulls, one of them numbered the wrong way round, would pass a check of the total.
-fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
+fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), Invalid> {
     let z0 = free_surface_z.unwrap_or(0.0);
     let pieces = connected_pieces(mesh);
     let count = pieces.iter().max().map_or(0, |&p| p + 1);
@@ -248,16 +255,10 @@ fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> R
     for (piece, &volume) in volumes.iter().enumerate() {
         if volume <= 0.0 {
             let first = pieces.iter().position(|&p| p == piece).unwrap_or(0);
-            let which = if count > 1 {
-                format!("of the piece of the surface that holds panel {first} ")
-            } else {
-                String::new()
-            };
-            return Err(format!(
-                "the panel normals {which}point into the body (the volume enclosed by its panels \
-                 as oriented is {volume:.6e} m³): number each panel's nodes the other way round, \
-                 so that (n2 − n1) × (n4 − n1) points into the fluid"
-            ));
+            return Err(Invalid::InwardNormals {
+                piece: (count > 1).then_some(first),
+                volume,
+            });
         }
     }
     Ok(())
@@ -325,51 +326,58 @@ fn panel_volume(mesh: &Mesh, panel: usize, z0: f64) -> f64 {
     volume
 }
 
-fn check_modes(model: &Model) -> Result<(), String> {
+fn check_modes(model: &Model) -> Result<(), Invalid> {
     if model.modes.is_empty() {
-        return Err("the model has no modes".to_string());
+        return Err(Invalid::NoModes);
     }
     let nodes = model.mesh.nodes.len();
     let mut names: HashMap<&str, usize> = HashMap::new();
     for (index, mode) in model.modes.iter().enumerate() {
         let r = index + 1;
         if mode.name.trim().is_empty() {
-            return Err(format!("mode {r} has an empty name"));
+            return Err(Invalid::EmptyModeName { mode: r });
         }
         if let Some(first) = names.insert(mode.name.as_str(), r) {
-            return Err(format!(
-                "modes {first} and {r} have the same name \"{}\"",
-                mode.name
-            ));
+            return Err(Invalid::DuplicateModeName {
+                first,
+                second: r,
+                name: mode.name.clone(),
+            });
         }
-        let label = format!("mode {r} (\"{}\")", mode.name);
+        let name = || mode.name.clone();
         if !(mode.frequency_hz.is_finite() && mode.frequency_hz >= 0.0) {
-            return Err(format!(
-                "{label} has frequency {} Hz: it must be zero (rigid body) or positive",
-                mode.frequency_hz
-            ));
+            return Err(Invalid::Frequency {
+                mode: r,
+                name: name(),
+                frequency_hz: mode.frequency_hz,
+            });
         }
         if !(mode.generalized_mass.is_finite() && mode.generalized_mass > 0.0) {
-            return Err(format!(
-                "{label} has generalized mass {} kg·m²: it must be positive",
-                mode.generalized_mass
-            ));
+            return Err(Invalid::GeneralizedMass {
+                mode: r,
+                name: name(),
+                mass: mode.generalized_mass,
+            });
         }
         if mode.shape.len() != nodes {
-            return Err(format!(
-                "{label} has {} shape vectors for {nodes} nodes",
-                mode.shape.len()
-            ));
+            return Err(Invalid::ShapeLength {
+                mode: r,
+                name: name(),
+                vectors: mode.shape.len(),
+                nodes,
+            });
         }
         if let Some(n) = mode
             .shape
             .iter()
             .position(|u| u.iter().any(|x| !x.is_finite()))
         {
-            return Err(format!(
-                "{label} has a non-finite displacement {:?} at node {n}",
-                mode.shape[n]
-            ));
+            return Err(Invalid::NonFiniteDisplacement {
+                mode: r,
+                name: name(),
+                node: n,
+                displacement: mode.shape[n],
+            });
         }
     }
     Ok(())

@@ -5,12 +5,12 @@
 //! bytes the user gave, whose digest is the guid ([`crate::fmi::resources::guid`]). Entries are
 //! deflated, with a fixed timestamp, so that the same inputs give the same archive.
 
-use std::fmt;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use thiserror::Error;
 use zip::CompressionMethod;
 use zip::write::SimpleFileOptions;
 
@@ -18,19 +18,49 @@ use crate::fmi::MAX_OUTPUT_DERIVATIVE_ORDER;
 use crate::fmi::resources::{MODEL_FILE, guid};
 use crate::fmi::types::LOG_CATEGORIES;
 use crate::fmi::variables::{Causality, Layout, UNITS, Variable};
-use crate::model::Model;
+use crate::model::{Model, ModelError};
 
-/// Why an FMU could not be written; the message names the file or item.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PackagingError(pub String);
-
-impl fmt::Display for PackagingError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Why an FMU could not be written; each variant names the file or item.
+#[derive(Debug, Error)]
+pub enum PackagingError {
+    #[error(
+        "model identifier \"{0}\" is not a C identifier (letters, digits, _; not starting with \
+         a digit)"
+    )]
+    ModelIdentifier(String),
+    #[error("cannot locate the running executable: {0}")]
+    Executable(std::io::Error),
+    #[error("{} has no parent folder", .0.display())]
+    NoParent(PathBuf),
+    #[error("{}: cannot read the file: {error}", .path.display())]
+    ReadModel {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+    #[error("{}: not UTF-8 text", .0.display())]
+    NotUtf8(PathBuf),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(
+        "{}: cannot read the FMU's shared library ({error}); build it with `cargo build \
+         --release --lib` or point at it with --library",
+        .path.display()
+    )]
+    ReadLibrary {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+    #[error("{}: cannot build the archive: {error}", .path.display())]
+    Archive {
+        path: PathBuf,
+        error: zip::result::ZipError,
+    },
+    #[error("{}: cannot write: {error}", .path.display())]
+    Write {
+        path: PathBuf,
+        error: std::io::Error,
+    },
 }
-
-impl std::error::Error for PackagingError {}
 
 /// The name of the shared library the build produces.
 pub const LIBRARY_FILE: &str = "libwetmodes.so";
@@ -46,10 +76,7 @@ pub fn check_model_identifier(id: &str) -> Result<(), PackagingError> {
     if valid {
         Ok(())
     } else {
-        Err(PackagingError(format!(
-            "model identifier \"{id}\" is not a C identifier (letters, digits, _; not starting \
-             with a digit)"
-        )))
+        Err(PackagingError::ModelIdentifier(id.to_string()))
     }
 }
 
@@ -233,11 +260,10 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
 
 /// The shared library next to the running executable (where cargo puts both).
 pub fn default_library() -> Result<PathBuf, PackagingError> {
-    let exe = std::env::current_exe()
-        .map_err(|e| PackagingError(format!("cannot locate the running executable: {e}")))?;
+    let exe = std::env::current_exe().map_err(PackagingError::Executable)?;
     let dir = exe
         .parent()
-        .ok_or_else(|| PackagingError(format!("{} has no parent folder", exe.display())))?;
+        .ok_or_else(|| PackagingError::NoParent(exe.clone()))?;
     Ok(dir.join(LIBRARY_FILE))
 }
 
@@ -250,22 +276,16 @@ pub fn write_fmu(
     library: &Path,
 ) -> Result<(), PackagingError> {
     check_model_identifier(model_identifier)?;
-    let model_bytes = std::fs::read(model_path).map_err(|e| {
-        PackagingError(format!(
-            "{}: cannot read the file: {e}",
-            model_path.display()
-        ))
+    let model_bytes = std::fs::read(model_path).map_err(|error| PackagingError::ReadModel {
+        path: model_path.to_path_buf(),
+        error,
     })?;
     let text = std::str::from_utf8(&model_bytes)
-        .map_err(|_| PackagingError(format!("{}: not UTF-8 text", model_path.display())))?;
-    let model = Model::from_json(text, &model_path.display().to_string())
-        .map_err(|e| PackagingError(e.to_string()))?;
-    let library_bytes = std::fs::read(library).map_err(|e| {
-        PackagingError(format!(
-            "{}: cannot read the FMU's shared library ({e}); build it with `cargo build \
-             --release --lib` or point at it with --library",
-            library.display()
-        ))
+        .map_err(|_| PackagingError::NotUtf8(model_path.to_path_buf()))?;
+    let model = Model::from_json(text, &model_path.display().to_string())?;
+    let library_bytes = std::fs::read(library).map_err(|error| PackagingError::ReadLibrary {
+        path: library.to_path_buf(),
+        error,
     })?;
     let xml = model_description(&model, &model_bytes, model_identifier);
     let archive = build_archive(&[
@@ -276,14 +296,14 @@ pub fn write_fmu(
         ),
         (&format!("resources/{MODEL_FILE}"), &model_bytes),
     ])
-    .map_err(|e| {
-        PackagingError(format!(
-            "{}: cannot build the archive: {e}",
-            output.display()
-        ))
+    .map_err(|error| PackagingError::Archive {
+        path: output.to_path_buf(),
+        error,
     })?;
-    std::fs::write(output, archive)
-        .map_err(|e| PackagingError(format!("{}: cannot write: {e}", output.display())))
+    std::fs::write(output, archive).map_err(|error| PackagingError::Write {
+        path: output.to_path_buf(),
+        error,
+    })
 }
 
 /// A zip of the given (name, bytes) entries, deflated, with the fixed 1980-01-01 timestamp.

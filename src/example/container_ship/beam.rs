@@ -29,6 +29,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::GenerateError;
 use super::hull::LENGTH;
 use super::loading::MassItem;
 
@@ -432,7 +433,7 @@ impl Beam {
         family: Family,
         generalized_mass: f64,
         rigid_limit_hz: f64,
-    ) -> Result<(Vec<BeamMode>, usize), String> {
+    ) -> Result<(Vec<BeamMode>, usize), GenerateError> {
         let pairs = generalized_eigen(self.stiffness_matrix(family), self.mass_matrix(family))?;
         let per_node = family.dofs_per_node();
         let mut modes = Vec::new();
@@ -476,23 +477,28 @@ impl Beam {
     /// The first `count` flexible modes of both families together in ascending frequency, named
     /// from their character, scaled to `generalized_mass` (kg·m²). Fails unless exactly the
     /// rigid-body modes of a free–free ship are found (heave and pitch; sway, yaw and roll).
-    pub fn modes(&self, count: usize, generalized_mass: f64) -> Result<Vec<BeamMode>, String> {
+    pub fn modes(
+        &self,
+        count: usize,
+        generalized_mass: f64,
+    ) -> Result<Vec<BeamMode>, GenerateError> {
         let (vertical, rigid_v) =
             self.family_modes(Family::Vertical, generalized_mass, RIGID_LIMIT_HZ)?;
         let (lateral, rigid_l) =
             self.family_modes(Family::Lateral, generalized_mass, RIGID_LIMIT_HZ)?;
         if rigid_v != 2 || rigid_l != 3 {
-            return Err(format!(
-                "expected 2 vertical and 3 lateral rigid-body modes, found {rigid_v} and {rigid_l}"
-            ));
+            return Err(GenerateError::RigidModes {
+                vertical: rigid_v,
+                lateral: rigid_l,
+            });
         }
         let mut modes: Vec<BeamMode> = vertical.into_iter().chain(lateral).collect();
         modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
         modes.truncate(count);
         if modes.len() < count {
-            return Err(format!("the beam has only {} flexible modes", modes.len()));
+            return Err(GenerateError::TooFewModes { found: modes.len() });
         }
-        self.name_modes(&mut modes)?;
+        self.name_modes(&mut modes);
         Ok(modes)
     }
 
@@ -501,7 +507,7 @@ impl Beam {
     /// centre): more than 60 % torsional (St Venant and warping) makes it the "n-th torsion" in order of
     /// frequency, else the n-th such mode is the "(n+1)-node horizontal bending & torsion".
     /// A repeated name gets a " (2)", " (3)", ... suffix.
-    fn name_modes(&self, modes: &mut [BeamMode]) -> Result<(), String> {
+    fn name_modes(&self, modes: &mut [BeamMode]) {
         let (mut torsion, mut bending) = (0, 0);
         for mode in modes.iter_mut() {
             mode.name = match mode.family {
@@ -531,7 +537,6 @@ impl Beam {
             used.push(name.clone());
             mode.name = name;
         }
-        Ok(())
     }
 
     /// The fraction of a lateral mode's strain energy in torsion (St Venant and warping), 0..1;
@@ -591,17 +596,12 @@ fn frequency(lambda: f64) -> f64 {
 fn generalized_eigen(
     k: &DMatrix<f64>,
     m: &DMatrix<f64>,
-) -> Result<Vec<(f64, DVector<f64>)>, String> {
-    let l = m
-        .clone()
-        .cholesky()
-        .ok_or("the beam mass matrix is not positive definite")?
-        .l();
-    let singular = || "singular Cholesky factor of the beam mass matrix".to_string();
-    let linv_k = l.solve_lower_triangular(k).ok_or_else(singular)?;
+) -> Result<Vec<(f64, DVector<f64>)>, GenerateError> {
+    let l = m.clone().cholesky().ok_or(GenerateError::BeamMass)?.l();
+    let linv_k = l.solve_lower_triangular(k).ok_or(GenerateError::BeamMass)?;
     let c = l
         .solve_lower_triangular(&linv_k.transpose())
-        .ok_or_else(singular)?;
+        .ok_or(GenerateError::BeamMass)?;
     let eigen = (0.5 * (&c + c.transpose())).symmetric_eigen();
     let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
     order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
@@ -611,7 +611,7 @@ fn generalized_eigen(
         .map(|i| {
             let x = lt
                 .solve_upper_triangular(&eigen.eigenvectors.column(i).into_owned())
-                .ok_or_else(singular)?;
+                .ok_or(GenerateError::BeamMass)?;
             Ok((eigen.eigenvalues[i], x))
         })
         .collect()

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use super::GenerateError;
 use super::beam::Family;
 use super::loading::Condition;
 use crate::model::Model;
@@ -99,7 +100,7 @@ pub struct Comparison {
 
 /// The index of the model's dry mode matched with a paper's mode: by family (told by the
 /// name: ours have "vertical bending" in the names of vertical modes) and order.
-pub fn matched_dry_mode(model: &Model, paper: &PaperMode) -> Result<usize, String> {
+pub fn matched_dry_mode(model: &Model, paper: &PaperMode) -> Result<usize, GenerateError> {
     let mut family: Vec<usize> = (0..model.modes.len())
         .filter(|&r| {
             let vertical = model.modes[r].name.contains("vertical bending");
@@ -111,12 +112,14 @@ pub fn matched_dry_mode(model: &Model, paper: &PaperMode) -> Result<usize, Strin
             .frequency_hz
             .total_cmp(&model.modes[b].frequency_hz)
     });
-    family.get(paper.order - 1).copied().ok_or_else(|| {
-        format!(
-            "the model has no mode {} of the {:?} family (for the paper's {})",
-            paper.order, paper.family, paper.label
-        )
-    })
+    family
+        .get(paper.order - 1)
+        .copied()
+        .ok_or(GenerateError::NoMatchingMode {
+            order: paper.order,
+            family: paper.family,
+            label: paper.label,
+        })
 }
 
 /// Matches the paper's modes with the model's dry modes (by family and order, the family told
@@ -126,7 +129,7 @@ pub fn compare(
     condition: Condition,
     model: &Model,
     wet: &WetAnalysis,
-) -> Result<Vec<Comparison>, String> {
+) -> Result<Vec<Comparison>, GenerateError> {
     modes(condition)
         .into_iter()
         .map(|paper| {

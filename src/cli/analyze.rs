@@ -1,31 +1,33 @@
-//! The subcommands of the `wetmodes` binary: each reads its inputs, calls the library and prints.
+//! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T]`: added mass, wet frequencies
+//! and wet modes of a model file, as a table or one JSON object.
 
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
+use anyhow::Context;
 use serde_json::json;
 use wetmodes::bem::{self, Solver};
 use wetmodes::model::Model;
 use wetmodes::wet;
 
 /// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model.
-pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String> {
+pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
     let start = Instant::now();
-    let model = Model::from_file(path).map_err(|e| e.to_string())?;
+    let model = Model::from_file(path)?;
     let options = bem::Options {
         solver,
         progress: Some(Arc::new(|message: &str| eprintln!("wetmodes: {message}"))),
         ..bem::Options::default()
     };
     let added = bem::generalized_added_mass(&model, &options)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+        .with_context(|| path.display().to_string())?;
     let wet = wet::analyze(
         &model.generalized_masses(),
         &model.generalized_stiffnesses(),
         &added.matrix,
     )
-    .map_err(|e| format!("{}: wet analysis: {e}", path.display()))?;
+    .with_context(|| format!("{}: wet analysis", path.display()))?;
     let total_s = start.elapsed().as_secs_f64();
     let dry_hz: Vec<f64> = model.modes.iter().map(|m| m.frequency_hz).collect();
     let m = model.mode_count();

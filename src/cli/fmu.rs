@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use anyhow::anyhow;
+
 use wetmodes::packaging;
 
 #[derive(clap::Args)]
@@ -20,7 +22,7 @@ pub struct FmuArgs {
     library: Option<PathBuf>,
 }
 
-pub fn fmu(args: &FmuArgs) -> Result<(), String> {
+pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     let identifier = match &args.model_identifier {
         Some(id) => id.clone(),
         None => args
@@ -29,7 +31,7 @@ pub fn fmu(args: &FmuArgs) -> Result<(), String> {
             .and_then(|s| s.to_str())
             .map(str::to_string)
             .ok_or_else(|| {
-                format!(
+                anyhow!(
                     "{}: no file name to take the model identifier from",
                     args.output.display()
                 )
@@ -37,10 +39,9 @@ pub fn fmu(args: &FmuArgs) -> Result<(), String> {
     };
     let library = match &args.library {
         Some(path) => path.clone(),
-        None => packaging::default_library().map_err(|e| e.to_string())?,
+        None => packaging::default_library()?,
     };
-    packaging::write_fmu(&args.model, &args.output, &identifier, &library)
-        .map_err(|e| e.to_string())?;
+    packaging::write_fmu(&args.model, &args.output, &identifier, &library)?;
     eprintln!(
         "wrote {} (model identifier {identifier})",
         args.output.display()

@@ -1,0 +1,93 @@
+//! The `wetmodes` subcommands, one file each: they read their inputs, call the library and
+//! print. Errors carry the library's typed errors with the file or step as context.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod analyze;
+mod example;
+mod fmu;
+mod paper_tables;
+
+#[derive(Parser)]
+#[command(
+    name = "wetmodes",
+    version,
+    about = "Wet hull-girder modes: BEM added mass, wet frequencies, FMI co-simulation FMU"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Compute the added mass and the wet frequencies of a model and print them.
+    Analyze {
+        /// The model file (wetmodes-model JSON).
+        model: PathBuf,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Linear solver: `iterative` (GMRES, all modes together) or `lu` (dense LU, reference).
+        #[arg(long, value_enum, default_value_t = SolverChoice::Iterative)]
+        solver: SolverChoice,
+        /// Relative residual at which the iterative solver stops.
+        #[arg(long, default_value_t = 1e-8)]
+        tolerance: f64,
+    },
+    /// Generate a bundled example model.
+    Example {
+        #[command(subcommand)]
+        example: example::Example,
+    },
+    /// Compare the container ship's dry and wet frequencies with the paper's Tables 3 and 4.
+    PaperTables {
+        /// The wetted-surface mesh density.
+        #[arg(long, value_enum, default_value = "paper")]
+        mesh: example::MeshArg,
+    },
+    /// Package a model as an FMI 2.0 co-simulation FMU.
+    Fmu(fmu::FmuArgs),
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SolverChoice {
+    Iterative,
+    Lu,
+}
+
+impl SolverChoice {
+    fn with_tolerance(self, relative_tolerance: f64) -> wetmodes::bem::Solver {
+        match self {
+            SolverChoice::Iterative => wetmodes::bem::Solver::Iterative { relative_tolerance },
+            SolverChoice::Lu => wetmodes::bem::Solver::DenseLu,
+        }
+    }
+}
+
+/// Parses the command line, runs the subcommand and prints its error, if any, on stderr.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Analyze {
+            model,
+            json,
+            solver,
+            tolerance,
+        } => analyze::run(&model, json, solver.with_tolerance(tolerance)),
+        Command::Example { example } => example::run(example),
+        Command::PaperTables { mesh } => paper_tables::run(mesh),
+        Command::Fmu(args) => fmu::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            // {:#}: the context the subcommand added, then the library's message.
+            eprintln!("wetmodes: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,206 @@
+//! Why a model was rejected: [`ModelError`] names where the model came from, [`ModelErrorKind`]
+//! what is wrong with the file, and [`Invalid`] which invariant of a parsed model fails, with the
+//! item (node, panel, edge, mode), its index and the offending value.
+//!
+//! Items are numbered as in `validate`: nodes and panels from 0 (as in the file), modes from 1.
+//! A message is complete: a wrapped error's text is part of it and not exposed again as
+//! `source()`, so a chain printed by the CLI says each thing once.
+
+use thiserror::Error;
+
+use super::mesh::Panel;
+use super::validate::MAX_WARP_DEGREES;
+use super::{FORMAT, FORMAT_VERSION};
+
+/// Why a model was rejected. Displays as "SOURCE: what is wrong".
+#[derive(Debug, Error)]
+#[error("{origin}: {kind}")]
+pub struct ModelError {
+    /// Where the model came from: a file path, or a description such as "generated model".
+    pub origin: String,
+    /// What is wrong.
+    pub kind: ModelErrorKind,
+}
+
+/// What is wrong with a model file or a model.
+#[derive(Debug, Error)]
+pub enum ModelErrorKind {
+    #[error("cannot read the file: {0}")]
+    Read(std::io::Error),
+    #[error("not valid JSON: {0}")]
+    Json(serde_json::Error),
+    #[error("unknown format \"{found}\" (expected \"{FORMAT}\")")]
+    UnknownFormat { found: String },
+    #[error("missing \"format\": \"{FORMAT}\" (not a wetmodes model file?)")]
+    MissingFormat,
+    #[error("unsupported format version {found} (this wetmodes reads version {FORMAT_VERSION})")]
+    UnsupportedVersion { found: u64 },
+    #[error("missing or non-integer \"version\"")]
+    MissingVersion,
+    #[error("does not match the model format: {0}")]
+    Schema(serde_json::Error),
+    /// The file parses, but the model breaks an invariant.
+    #[error(transparent)]
+    Invalid(#[from] Invalid),
+}
+
+/// An invariant of a model that does not hold; each variant names the item and the value.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum Invalid {
+    #[error("the model name is empty")]
+    EmptyName,
+    #[error("fluid density {density} kg/m³ is not a positive number")]
+    Density { density: f64 },
+    #[error("free_surface_z {z} is not a finite number")]
+    FreeSurface { z: f64 },
+    #[error("the mesh has no panels")]
+    NoPanels,
+    #[error("node {node} has a non-finite coordinate {position:?}")]
+    NonFiniteNode { node: usize, position: [f64; 3] },
+    #[error("panel {panel} {nodes:?} refers to node {node}, but there are only {count} nodes")]
+    NodeOutOfRange {
+        panel: usize,
+        nodes: Panel,
+        node: usize,
+        count: usize,
+    },
+    #[error(
+        "panel {panel} {nodes:?} has a repeated node (only a triangle written as \
+         [n1, n2, n3, n3] may repeat one)"
+    )]
+    RepeatedNode { panel: usize, nodes: Panel },
+    #[error("node {node} is not used by any panel")]
+    UnusedNode { node: usize },
+    #[error(
+        "nodes {first} and {second} coincide at {position:?}: panels must share nodes, not \
+         copies of them"
+    )]
+    CoincidentNodes {
+        first: usize,
+        second: usize,
+        position: [f64; 3],
+    },
+    #[error("panel {panel} {nodes:?} has zero area")]
+    ZeroArea { panel: usize, nodes: Panel },
+    /// `corner` is 1-based, as in the message.
+    #[error("panel {panel} {nodes:?} is folded or not convex at its corner {corner} (node {node})")]
+    Folded {
+        panel: usize,
+        nodes: Panel,
+        corner: usize,
+        node: usize,
+    },
+    #[error(
+        "panel {panel} {nodes:?} is strongly warped: its two triangles meet at {degrees:.1}° \
+         (at most {MAX_WARP_DEGREES}° allowed)"
+    )]
+    Warped {
+        panel: usize,
+        nodes: Panel,
+        degrees: f64,
+    },
+    #[error(
+        "panel {panel} lies in the free surface z = {free_surface_z} m: a lid or deck is not \
+         wetted surface"
+    )]
+    InFreeSurface { panel: usize, free_surface_z: f64 },
+    #[error(
+        "panel {panel} lies above the free surface z = {free_surface_z} m: its node {node} is at \
+         z = {z} m (the wetted surface ends at the waterline)"
+    )]
+    AboveFreeSurface {
+        panel: usize,
+        free_surface_z: f64,
+        node: usize,
+        z: f64,
+    },
+    /// An edge with one panel below the free surface (`free_surface`) or in unbounded fluid.
+    #[error(
+        "edge ({}, {}) belongs to panel {panel} only, {}",
+        .edge.0,
+        .edge.1,
+        if *.free_surface {
+            "below the free surface: the wetted surface has a hole"
+        } else {
+            "in unbounded fluid the surface must be closed"
+        }
+    )]
+    OpenEdge {
+        edge: (usize, usize),
+        panel: usize,
+        free_surface: bool,
+    },
+    #[error(
+        "panels {first} and {second} have inconsistent orientation: both run along their common \
+         edge ({}, {}) in the same direction",
+        .edge.0,
+        .edge.1
+    )]
+    InconsistentOrientation {
+        first: usize,
+        second: usize,
+        edge: (usize, usize),
+    },
+    #[error(
+        "edge ({}, {}) is shared by {} panels {panels:?}: the surface is not a manifold",
+        .edge.0,
+        .edge.1,
+        .panels.len()
+    )]
+    NonManifoldEdge {
+        edge: (usize, usize),
+        panels: Vec<usize>,
+    },
+    /// `piece` is the first panel of the offending connected piece when the surface has several.
+    #[error(
+        "the panel normals {}point into the body (the volume enclosed by its panels as oriented \
+         is {volume:.6e} m³): number each panel's nodes the other way round, so that \
+         (n2 − n1) × (n4 − n1) points into the fluid",
+        match .piece {
+            Some(panel) => format!("of the piece of the surface that holds panel {panel} "),
+            None => String::new(),
+        }
+    )]
+    InwardNormals { piece: Option<usize>, volume: f64 },
+    #[error("the model has no modes")]
+    NoModes,
+    #[error("mode {mode} has an empty name")]
+    EmptyModeName { mode: usize },
+    #[error("modes {first} and {second} have the same name \"{name}\"")]
+    DuplicateModeName {
+        first: usize,
+        second: usize,
+        name: String,
+    },
+    #[error(
+        "mode {mode} (\"{name}\") has frequency {frequency_hz} Hz: it must be zero (rigid body) \
+         or positive"
+    )]
+    Frequency {
+        mode: usize,
+        name: String,
+        frequency_hz: f64,
+    },
+    #[error("mode {mode} (\"{name}\") has generalized mass {mass} kg·m²: it must be positive")]
+    GeneralizedMass {
+        mode: usize,
+        name: String,
+        mass: f64,
+    },
+    #[error("mode {mode} (\"{name}\") has {vectors} shape vectors for {nodes} nodes")]
+    ShapeLength {
+        mode: usize,
+        name: String,
+        vectors: usize,
+        nodes: usize,
+    },
+    #[error(
+        "mode {mode} (\"{name}\") has a non-finite displacement {displacement:?} at node {node}"
+    )]
+    NonFiniteDisplacement {
+        mode: usize,
+        name: String,
+        node: usize,
+        displacement: [f64; 3],
+    },
+}
