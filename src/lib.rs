@@ -8,11 +8,25 @@
 //! that knows about FMI) and [`packaging`] (modelDescription.xml and the .fmu archive).
 //! [`example`] generates the bundled container ship of the reference paper.
 
+//!
+//! `unsafe` is fenced by the compiler: the crate denies it, every module but [`fmi`] forbids it
+//! (a forbid cannot be lifted inside the module), and within [`fmi`] only the C boundary
+//! (`exports`, `types`) allows it. See docs/architecture.md.
+
+#![deny(unsafe_code)]
+
+#[forbid(unsafe_code)]
 pub mod bem;
+#[forbid(unsafe_code)]
 pub mod dynamics;
+#[forbid(unsafe_code)]
 pub mod example;
 pub mod fmi;
+#[forbid(unsafe_code)]
 mod geometry;
+#[forbid(unsafe_code)]
 pub mod model;
+#[forbid(unsafe_code)]
 pub mod packaging;
+#[forbid(unsafe_code)]
 pub mod wet;

@@ -7,10 +7,16 @@
 //! fmi2EnterInitializationMode (once per model and process), the wet modes from it with the
 //! parameters as set then, and fmi2DoStep advances [`crate::dynamics::Simulator`].
 
+// The C boundary: the only two files that may hold `unsafe` (the crate denies it elsewhere).
+#[allow(unsafe_code)]
 mod exports;
+#[forbid(unsafe_code)]
 mod instance;
+#[forbid(unsafe_code)]
 pub mod resources;
+#[allow(unsafe_code)]
 pub mod types;
+#[forbid(unsafe_code)]
 pub mod variables;
 
 pub use exports::*;
