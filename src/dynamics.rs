@@ -258,11 +258,7 @@ impl WetModes {
             &added_mass,
         )
         .map_err(DynamicsError::WetAnalysis)?;
-        let mut total_mass = added_mass.clone();
-        for (r, a) in structure.generalized_masses.iter().enumerate() {
-            total_mass[(r, r)] += a;
-        }
-        let projection = analysis.modes.transpose() * &total_mass;
+        let projection = analysis.modes.transpose() * &analysis.total_mass;
         let omega = analysis
             .frequencies_hz
             .iter()
@@ -275,7 +271,7 @@ impl WetModes {
             shapes_transposed: analysis.modes.transpose(),
             shapes: analysis.modes,
             projection,
-            total_mass,
+            total_mass: analysis.total_mass,
             added_mass,
         })
     }

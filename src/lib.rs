@@ -25,6 +25,8 @@ pub mod fmi;
 #[forbid(unsafe_code)]
 mod geometry;
 #[forbid(unsafe_code)]
+mod linalg;
+#[forbid(unsafe_code)]
 pub mod model;
 #[forbid(unsafe_code)]
 pub mod packaging;

@@ -9,6 +9,7 @@
 use nalgebra::DMatrix;
 use thiserror::Error;
 
+use crate::linalg;
 use crate::model::DryMode;
 
 /// The dry mode that contributes most to a wet mode.
@@ -31,6 +32,9 @@ pub struct WetAnalysis {
     pub modes: DMatrix<f64>,
     /// For each wet mode, its dominant dry mode.
     pub dominant: Vec<DominantMode>,
+    /// The total generalized mass a + A (M×M, kg·m², its symmetric part) the modes are
+    /// normalized with.
+    pub total_mass: DMatrix<f64>,
 }
 
 /// Why the wet analysis failed. Modes are numbered from 1.
@@ -111,31 +115,21 @@ pub fn analyze(
     }
     // Only the symmetric part is meaningful (A is symmetric up to discretization error).
     let total_mass = (&total_mass + total_mass.transpose()) * 0.5;
-    let cholesky = total_mass.cholesky().ok_or(WetError::NotPositiveDefinite)?;
-    let l = cholesky.l();
     let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
         generalized_stiffnesses,
     ));
-    // S = L⁻¹ c L⁻ᵀ, formed by two triangular solves.
-    let l_inv_c = l
-        .solve_lower_triangular(&stiffness)
-        .expect("the Cholesky factor has a positive diagonal");
-    let s = l
-        .solve_lower_triangular(&l_inv_c.transpose())
-        .expect("the Cholesky factor has a positive diagonal");
-    let s = (&s + s.transpose()) * 0.5;
-    let eigen = s.symmetric_eigen();
+    let eigen = linalg::symmetric_definite_eigen(&stiffness, total_mass.clone())
+        .ok_or(WetError::NotPositiveDefinite)?;
+    let largest = eigen
+        .values
+        .iter()
+        .fold(0.0_f64, |a, v| a.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
 
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-    let largest = eigen.eigenvalues.amax().max(f64::MIN_POSITIVE);
-
-    let lt = l.transpose();
     let mut modes = DMatrix::zeros(m, m);
     let mut frequencies_hz = Vec::with_capacity(m);
     let mut dominant = Vec::with_capacity(m);
-    for (j, &k) in order.iter().enumerate() {
-        let lambda = eigen.eigenvalues[k];
+    for (j, &lambda) in eigen.values.iter().enumerate() {
         // c is positive semi-definite, so ω² ≥ 0 exactly; a negative value is round-off of a
         // rigid-body mode and is only accepted at that size.
         if lambda < -1e-9 * largest {
@@ -145,10 +139,7 @@ pub fn analyze(
             });
         }
         frequencies_hz.push(lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
-        let v = eigen.eigenvectors.column(k).into_owned();
-        let mut p = lt
-            .solve_upper_triangular(&v)
-            .expect("the Cholesky factor has a positive diagonal");
+        let mut p = eigen.vectors.column(j).into_owned();
         let energy: Vec<f64> = (0..m)
             .map(|r| generalized_masses[r] * p[r] * p[r])
             .collect();
@@ -173,6 +164,7 @@ pub fn analyze(
         frequencies_hz,
         modes,
         dominant,
+        total_mass,
     })
 }
 
@@ -293,6 +285,7 @@ mod tests {
                 dry_mode: 0,
                 share: 0.8,
             }],
+            total_mass: DMatrix::identity(2, 2),
         };
         let shapes = wet_mode_shapes(&modes, &analysis);
         assert_eq!(shapes, vec![vec![[0.25, 0.0, 0.75]]]);

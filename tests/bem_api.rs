@@ -52,3 +52,29 @@ fn a_tolerance_outside_zero_one_is_an_error() {
         assert!(error.to_string().contains("relative tolerance"), "{error}");
     }
 }
+
+/// The thread count is explicit: a pool of one thread (sequential) and of two give the added
+/// mass of rayon's global pool, to round-off (the assembly rows are the same sums; the GMRES
+/// products may add in another order). A thread count of 0 would be the global pool itself.
+#[test]
+fn the_thread_count_changes_the_added_mass_by_round_off_only() {
+    let model =
+        bodies::floating_hemisphere_model(1.0, 6, &[(1, 1.0, 1000.0), (2, 1.5, 1000.0)]).unwrap();
+    let solve = |threads: usize| {
+        let options = Options {
+            threads,
+            ..Options::default()
+        };
+        bem::generalized_added_mass(&model, &options)
+            .unwrap()
+            .matrix
+    };
+    let global = solve(0);
+    for threads in [1, 2] {
+        let change = (solve(threads) - &global).norm() / global.norm();
+        assert!(
+            change < 1e-12,
+            "{threads} threads: relative change {change:e}"
+        );
+    }
+}

@@ -87,6 +87,7 @@ fn run(model: &Model, solver: Solver, use_symmetry: bool) -> (AddedMass, f64, f6
             solver,
             progress: None,
             use_symmetry,
+            ..Options::default()
         },
     )
     .expect("BEM solution");

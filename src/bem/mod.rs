@@ -23,6 +23,8 @@ mod symmetry;
 use std::sync::Arc;
 use std::time::Instant;
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use nalgebra::DMatrix;
 use thiserror::Error;
 
@@ -49,10 +51,16 @@ pub struct Options {
     /// Solve a mesh symmetric in y as two half-size problems (the result is the same to the
     /// solver tolerance; false forces the full system, e.g. to check that).
     pub use_symmetry: bool,
+    /// Worker threads for the assembly and the iterative solver: 0 runs on rayon's global pool
+    /// (all cores, shared with the rest of the process), n ≥ 1 on a pool of n threads made for
+    /// this computation and dropped after it (1: sequential). The result does not depend on it
+    /// beyond round-off.
+    pub threads: usize,
 }
 
 impl Default for Options {
-    /// GMRES to a relative residual of 1e-8, no progress messages, symmetry used.
+    /// GMRES to a relative residual of 1e-8, no progress messages, symmetry used, rayon's
+    /// global pool.
     fn default() -> Options {
         Options {
             solver: Solver::Iterative {
@@ -60,6 +68,7 @@ impl Default for Options {
             },
             progress: None,
             use_symmetry: true,
+            threads: 0,
         }
     }
 }
@@ -122,6 +131,11 @@ pub enum BemError {
     Breakdown,
     #[error("model \"{model}\": the collocation system is singular (non-finite potentials)")]
     Singular { model: String },
+    #[error("cannot start {threads} worker threads: {error}")]
+    ThreadPool {
+        threads: usize,
+        error: rayon::ThreadPoolBuildError,
+    },
 }
 
 /// Computes the generalized added-mass matrix A of the model's dry modes in its fluid.
@@ -129,6 +143,26 @@ pub enum BemError {
 /// A mesh symmetric in y (port/starboard) is solved as two half-size problems, the parts of the
 /// modes symmetric and antisymmetric in y (unless `options.use_symmetry` is false).
 pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedMass, BemError> {
+    if options.threads == 0 {
+        return added_mass_on(model, options, Par::rayon(0));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|error| BemError::ThreadPool {
+            threads: options.threads,
+            error,
+        })?;
+    let par = if options.threads == 1 {
+        Par::Seq
+    } else {
+        Par::rayon(options.threads)
+    };
+    pool.install(|| added_mass_on(model, options, par))
+}
+
+/// [`generalized_added_mass`] on the current rayon pool, with `par` for faer's products.
+fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass, BemError> {
     let say = |message: &str| {
         if let Some(progress) = &options.progress {
             progress(message);
@@ -253,7 +287,8 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
 
     say("BEM: solving");
     let start = Instant::now();
-    let mut potentials = DMatrix::<f64>::zeros(mesh.nodes.len(), m);
+    let nodes = mesh.nodes.len();
+    let mut potentials = DMatrix::<f64>::zeros(nodes, m);
     let mut free_terms = vec![None; mesh.nodes.len()];
     let mut iterations = None;
     for (system, target) in systems.iter().zip(&targets) {
@@ -265,17 +300,20 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
             Solver::DenseLu => solve::dense_lu(&system.matrix, &system.rhs, n, m),
             Solver::Iterative { relative_tolerance } => {
                 let (phi, products) =
-                    solve::gmres(&system.matrix, &system.rhs, n, m, relative_tolerance)?;
+                    solve::gmres(&system.matrix, &system.rhs, n, m, relative_tolerance, par)?;
                 iterations = Some(iterations.unwrap_or(0) + products);
                 phi
             }
         };
+        // φ is written in place into the nalgebra storage of `potentials` through a faer view:
+        // unknown u is the potential at its node (and, times the parity, at its mirror node).
+        let mut view = MatMut::from_column_major_slice_mut(potentials.as_mut_slice(), nodes, m);
         for (u, &node) in order[..n].iter().enumerate() {
             let image = mirror.as_ref().map_or(node, |mirror| mirror.node[node]);
             for r in 0..m {
-                potentials[(node, r)] += phi[(u, r)];
+                view[(node, r)] += phi[(u, r)];
                 if image != node {
-                    potentials[(image, r)] += target.parity * phi[(u, r)];
+                    view[(image, r)] += target.parity * phi[(u, r)];
                 }
             }
             free_terms[node] = Some(system.free_terms[u]);
@@ -292,8 +330,16 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     // A_kr = −ρ Σ_j W_jk φ_jr.
     let start = Instant::now();
     let moments = assembly::normal_velocity_moments(mesh, modes);
-    let w = DMatrix::from_row_slice(mesh.nodes.len(), m, &moments);
-    let raw = -model.fluid.density * w.transpose() * &potentials;
+    let w = MatRef::from_row_major_slice(&moments, nodes, m);
+    let mut raw = DMatrix::<f64>::zeros(m, m);
+    matmul(
+        MatMut::from_column_major_slice_mut(raw.as_mut_slice(), m, m),
+        Accum::Replace,
+        w.transpose(),
+        MatRef::from_column_major_slice(potentials.as_slice(), nodes, m),
+        -model.fluid.density,
+        par,
+    );
     timings.assembly_s += start.elapsed().as_secs_f64();
     let symmetric = 0.5 * (&raw + raw.transpose());
     let norm = raw.norm();

@@ -40,18 +40,21 @@ pub(crate) fn gmres(
     n: usize,
     m: usize,
     tolerance: f64,
+    par: Par,
 ) -> Result<(Mat<f64>, usize), BemError> {
-    gmres_with(matrix, rhs, n, m, tolerance, RESTART, MAX_ITERATIONS)
+    gmres_with(matrix, rhs, n, m, tolerance, par, RESTART, MAX_ITERATIONS)
 }
 
 /// [`gmres`] with its restart length and product budget given (tests exercise restarts and
 /// the budget on small systems).
+#[allow(clippy::too_many_arguments)]
 fn gmres_with(
     matrix: &[f64],
     rhs: &[f64],
     n: usize,
     m: usize,
     tolerance: f64,
+    par: Par,
     restart: usize,
     max_products: usize,
 ) -> Result<(Mat<f64>, usize), BemError> {
@@ -65,14 +68,7 @@ fn gmres_with(
     loop {
         // Residuals of the current iterate (one product).
         let mut residual = b.clone();
-        matmul(
-            residual.as_mut(),
-            Accum::Add,
-            k,
-            x.as_ref(),
-            -1.0,
-            Par::rayon(0),
-        );
+        matmul(residual.as_mut(), Accum::Add, k, x.as_ref(), -1.0, par);
         products += 1;
         let mut columns: Vec<(usize, Column)> = Vec::new();
         for (j, &target) in targets.iter().enumerate() {
@@ -125,7 +121,7 @@ fn gmres_with(
                 k,
                 krylov.as_ref(),
                 1.0,
-                Par::rayon(0),
+                par,
             );
             products += 1;
             let mut still = Vec::new();
@@ -210,7 +206,7 @@ mod tests {
         let (n, m) = (40, 3);
         let (matrix, rhs) = system(n, m);
         let lu = dense_lu(&matrix, &rhs, n, m);
-        let (x, products) = gmres_with(&matrix, &rhs, n, m, 1e-12, 3, 500).unwrap();
+        let (x, products) = gmres_with(&matrix, &rhs, n, m, 1e-12, Par::Seq, 3, 500).unwrap();
         assert!(products > 4, "a restart happened ({products} products)");
         let error = (&x - &lu).norm_l2() / lu.norm_l2();
         assert!(error < 1e-10, "GMRES vs LU {error:e}");
@@ -220,11 +216,11 @@ mod tests {
     fn budget_and_breakdown_are_errors() {
         let (n, m) = (40, 2);
         let (matrix, rhs) = system(n, m);
-        let err = gmres_with(&matrix, &rhs, n, m, 1e-14, 2, 4).unwrap_err();
+        let err = gmres_with(&matrix, &rhs, n, m, 1e-14, Par::Seq, 2, 4).unwrap_err();
         assert!(matches!(err, BemError::NotConverged { .. }), "{err}");
         assert!(err.to_string().contains("did not reach"), "{err}");
         let zero = vec![0.0; n * n];
-        let err = gmres(&zero, &rhs, n, m, 1e-8).unwrap_err();
+        let err = gmres(&zero, &rhs, n, m, 1e-8, Par::Seq).unwrap_err();
         assert!(
             matches!(err, BemError::NonFiniteResidual | BemError::Breakdown),
             "{err}"

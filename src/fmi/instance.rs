@@ -296,8 +296,12 @@ impl Instance {
             // A closed receiver only means nobody listens any more.
             let _ = sender.send(text.to_string());
         });
+        // The BEM runs on a pool of its own, as many threads as cores, dropped when it is done:
+        // the master's process may use rayon's global pool for its own work.
+        let threads = std::thread::available_parallelism().map_or(1, usize::from);
         let options = bem::Options {
             progress: Some(progress),
+            threads,
             ..defaults
         };
         let result = std::thread::scope(|scope| {

@@ -44,6 +44,7 @@ pub fn solve_with(model: &Model, solver: Solver, use_symmetry: bool) -> AddedMas
             solver,
             progress: None,
             use_symmetry,
+            ..Options::default()
         },
     )
     .expect("BEM solution")

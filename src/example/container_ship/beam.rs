@@ -591,30 +591,20 @@ fn frequency(lambda: f64) -> f64 {
     lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
 }
 
-/// The solutions (λ, x) of K x = λ M x in ascending λ, each with xᵀ M x = 1: with the Cholesky
-/// factor M = L Lᵀ, the symmetric eigenproblem (L⁻¹ K L⁻ᵀ) u = λ u and x = L⁻ᵀ u.
+/// The solutions (λ, x) of K x = λ M x in ascending λ, each with xᵀ M x = 1
+/// ([`crate::linalg::symmetric_definite_eigen`]).
 fn generalized_eigen(
     k: &DMatrix<f64>,
     m: &DMatrix<f64>,
 ) -> Result<Vec<(f64, DVector<f64>)>, GenerateError> {
-    let l = m.clone().cholesky().ok_or(GenerateError::BeamMass)?.l();
-    let linv_k = l.solve_lower_triangular(k).ok_or(GenerateError::BeamMass)?;
-    let c = l
-        .solve_lower_triangular(&linv_k.transpose())
-        .ok_or(GenerateError::BeamMass)?;
-    let eigen = (0.5 * (&c + c.transpose())).symmetric_eigen();
-    let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
-    order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-    let lt = l.transpose();
-    order
-        .into_iter()
-        .map(|i| {
-            let x = lt
-                .solve_upper_triangular(&eigen.eigenvectors.column(i).into_owned())
-                .ok_or(GenerateError::BeamMass)?;
-            Ok((eigen.eigenvalues[i], x))
-        })
-        .collect()
+    let eigen =
+        crate::linalg::symmetric_definite_eigen(k, m.clone()).ok_or(GenerateError::BeamMass)?;
+    Ok(eigen
+        .values
+        .iter()
+        .zip(eigen.vectors.column_iter())
+        .map(|(&lambda, x)| (lambda, x.into_owned()))
+        .collect())
 }
 
 /// The number of sign changes along a sequence, ignoring entries below 1e-6 of its largest.
