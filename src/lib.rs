@@ -18,6 +18,8 @@
 #[forbid(unsafe_code)]
 pub mod bem;
 #[forbid(unsafe_code)]
+mod bilinear;
+#[forbid(unsafe_code)]
 pub mod dynamics;
 #[forbid(unsafe_code)]
 pub mod example;

@@ -22,11 +22,12 @@
 
 use rayon::prelude::*;
 
+use crate::bilinear;
 use crate::model::{DryMode, Mesh};
 
 use super::BemError;
 use super::element::{Element, Sample};
-use super::kernel::{INV_4PI, Image};
+use super::kernel::{Kernel, free_space};
 use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
 use crate::geometry::{distance, dot};
 
@@ -66,18 +67,24 @@ impl Samples {
         let mut q = Vec::with_capacity(points.len() * modes.len());
         for smp in &points {
             for mode in modes {
-                let mut u = [0.0; 3];
-                for b in 0..4 {
-                    let ub = mode.shape[e.nodes[b]];
-                    for k in 0..3 {
-                        u[k] += smp.shape[b] * ub[k];
-                    }
-                }
-                q.push(dot(u, smp.normal));
+                q.push(normal_velocity(e, smp, mode));
             }
         }
         Samples { points, q }
     }
+}
+
+/// (Σ_b N_b u_b)·n dS at a sample of element `e`: the mode's displacement interpolated by the
+/// shape functions, against the sample's area-scaled normal (m³ per unit p).
+fn normal_velocity(e: &Element, smp: &Sample, mode: &DryMode) -> f64 {
+    let mut u = [0.0; 3];
+    for b in 0..4 {
+        let ub = mode.shape[e.nodes[b]];
+        for k in 0..3 {
+            u[k] += smp.shape[b] * ub[k];
+        }
+    }
+    dot(u, smp.normal)
 }
 
 /// The 2 × 2 samples of an element laid out point-minor (structure of arrays), for the far
@@ -134,10 +141,7 @@ impl<'a> Discretization<'a> {
                 .collect()
         };
         let far = precompute(&far_rule).iter().map(Far::new).collect();
-        let far_shape = std::array::from_fn(|p| {
-            let Point { s, t, .. } = far_rule[p];
-            [(1.0 - s) * (1.0 - t), s * (1.0 - t), s * t, (1.0 - s) * t]
-        });
+        let far_shape = std::array::from_fn(|p| bilinear::shape(far_rule[p].s, far_rule[p].t));
         let near = precompute(&near_rule);
         let corner_rule = duffy_corner(DUFFY_ORDER);
         let duffy = [0, 1, 2, 3].map(|c| duffy_at(c, &corner_rule));
@@ -191,9 +195,7 @@ impl Row<'_> {
         let mut double_layer = [0.0; 4];
         for (p, smp) in samples.points.iter().enumerate() {
             let d = [smp.x[0] - y[0], smp.x[1] - y[1], smp.x[2] - y[2]];
-            let inv_r = 1.0 / dot(d, d).sqrt();
-            let g = INV_4PI * inv_r;
-            let dg = -g * inv_r * inv_r * dot(d, smp.normal);
+            let (g, dg) = free_space(d, smp.normal);
             self.closed += dg;
             for (h, n) in double_layer.iter_mut().zip(smp.shape) {
                 *h += n * dg;
@@ -223,10 +225,8 @@ impl Row<'_> {
         let mut dg = [0.0; 4];
         for p in 0..4 {
             let d = [far.x[0][p] - y[0], far.x[1][p] - y[1], far.x[2][p] - y[2]];
-            let inv_r = 1.0 / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            g[p] = INV_4PI * inv_r;
-            let dn = d[0] * far.normal[0][p] + d[1] * far.normal[1][p] + d[2] * far.normal[2][p];
-            dg[p] = -g[p] * inv_r * inv_r * dn;
+            let normal = [far.normal[0][p], far.normal[1][p], far.normal[2][p]];
+            (g[p], dg[p]) = free_space(d, normal);
         }
         self.closed += dg[0] + dg[1] + dg[2] + dg[3];
         for (a, &node) in nodes.iter().enumerate() {
@@ -312,13 +312,13 @@ struct Block<'a> {
 }
 
 /// Assembles the collocation rows at the nodes `order` (each target's unknowns are a prefix of
-/// it) for the image `groups` (the first holds the direct term), and forms each target's system
+/// it) for the image groups of `kernel` (the first holds the direct term), and forms each target's system
 /// from them: the double-layer and single-layer integrals of the second group enter with the
 /// target's parity. Both parities of a symmetric problem thus share one pass over the elements.
 pub(crate) fn assemble(
     mesh: &Mesh,
     disc: &Discretization,
-    groups: &[Vec<Image>],
+    kernel: &Kernel,
     order: &[usize],
     targets: &[Target],
 ) -> Result<Vec<System>, BemError> {
@@ -364,6 +364,7 @@ pub(crate) fn assemble(
             block
         })
         .collect();
+    let groups = &kernel.groups;
     let group_count = groups.len();
     // Rows are assembled in blocks that sweep the elements together, so that each element's
     // samples are read from memory once per block rather than once per row.
@@ -514,14 +515,7 @@ pub(crate) fn normal_velocity_moments(mesh: &Mesh, modes: &[DryMode]) -> Vec<f64
     for e in (0..mesh.panels.len()).map(|p| Element::new(mesh, p)) {
         for smp in e.samples(&rule, 0.0, 0.0, 1.0) {
             for (k, mode) in modes.iter().enumerate() {
-                let mut u = [0.0; 3];
-                for b in 0..4 {
-                    let ub = mode.shape[e.nodes[b]];
-                    for d in 0..3 {
-                        u[d] += smp.shape[b] * ub[d];
-                    }
-                }
-                let un = dot(u, smp.normal);
+                let un = normal_velocity(&e, &smp, mode);
                 for a in 0..4 {
                     w[e.nodes[a] * m + k] += smp.shape[a] * un;
                 }

@@ -1,10 +1,9 @@
-//! Linear isoparametric quadrilaterals (the paper's eq. 10–11) on the parameter square [0, 1]²:
-//! N1 = (1−s)(1−t), N2 = s(1−t), N3 = s t, N4 = (1−s) t for geometry and potential alike.
-//! A triangle (n4 == n3) is the quad with its edge t = 1 collapsed onto node 3; its shape
-//! functions are then exactly the linear (barycentric) ones of the flat triangle, and its
-//! Jacobian vanishes on that edge.
+//! One panel of the mesh as a boundary element: its nodes and corners, the size and centroid the
+//! quadrature is chosen by, and its samples at quadrature points. The bilinear map, shape
+//! functions, tangents and normal are [`crate::bilinear`]'s.
 
-use crate::geometry::{cross, distance};
+use crate::bilinear;
+use crate::geometry::distance;
 use crate::model::Mesh;
 
 use super::quadrature::Point;
@@ -80,19 +79,10 @@ impl Element {
 
     /// The sample at parameter (s, t) with quadrature weight `weight`.
     pub fn sample(&self, s: f64, t: f64, weight: f64) -> Sample {
-        let [p1, p2, p3, p4] = self.corners;
-        let shape = [(1.0 - s) * (1.0 - t), s * (1.0 - t), s * t, (1.0 - s) * t];
-        let mut x = [0.0; 3];
-        let mut xs = [0.0; 3];
-        let mut xt = [0.0; 3];
-        for k in 0..3 {
-            x[k] = shape[0] * p1[k] + shape[1] * p2[k] + shape[2] * p3[k] + shape[3] * p4[k];
-            xs[k] = (1.0 - t) * (p2[k] - p1[k]) + t * (p3[k] - p4[k]);
-            xt[k] = (1.0 - s) * (p4[k] - p1[k]) + s * (p3[k] - p2[k]);
-        }
-        let n = cross(xs, xt);
+        let shape = bilinear::shape(s, t);
+        let n = bilinear::normal(&self.corners, s, t);
         Sample {
-            x,
+            x: bilinear::position(&self.corners, &shape),
             shape,
             normal: [n[0] * weight, n[1] * weight, n[2] * weight],
         }

@@ -29,6 +29,7 @@ use nalgebra::DMatrix;
 use thiserror::Error;
 
 use crate::model::{Mesh, Model, ModelError};
+use kernel::Kernel;
 
 /// A sink for progress messages of long computations (the CLI prints them on stderr, the FMU
 /// sends them to the master's logger).
@@ -203,12 +204,12 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
 
     // The surface and modes integrated over, the image groups, the row order, and the systems:
     // the full problem, or the two parities of a symmetric one on its half y > 0.
-    let direct = kernel::images(free_surface_z);
-    let (surface, all_modes, groups, order, targets) = match &mirror {
+    let fluid_kernel = Kernel::of_fluid(free_surface_z);
+    let (surface, all_modes, kernel, order, targets) = match &mirror {
         None => (
             mesh.clone(),
             modes.clone(),
-            vec![direct],
+            fluid_kernel,
             (0..mesh.nodes.len())
                 .filter(|&i| !on_free_surface[i])
                 .collect::<Vec<usize>>(),
@@ -240,11 +241,10 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
             );
             let mut parts = mirror.modes_with_parity(modes, 1.0);
             parts.extend(mirror.modes_with_parity(modes, -1.0));
-            let mirror_images = kernel::mirrored(&direct);
             (
                 half,
                 parts,
-                vec![direct, mirror_images],
+                fluid_kernel.on_half_symmetric_in_y(),
                 order.clone(),
                 vec![
                     assembly::Target {
@@ -279,7 +279,7 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
     ));
     let start = Instant::now();
     let disc = assembly::Discretization::new(&surface, &all_modes);
-    let systems = assembly::assemble(&surface, &disc, &groups, &order, &targets)?;
+    let systems = assembly::assemble(&surface, &disc, &kernel, &order, &targets)?;
     let mut timings = Timings {
         assembly_s: start.elapsed().as_secs_f64(),
         solve_s: 0.0,

@@ -5,6 +5,7 @@
 use std::collections::HashMap;
 
 use super::{Model, error::Invalid, mesh::Mesh};
+use crate::bilinear;
 use crate::geometry::{angle_degrees, cross, distance, dot, norm, sub};
 
 /// A panel whose two triangles (split along a diagonal) meet at more than this angle is
@@ -298,32 +299,14 @@ fn connected_pieces(mesh: &Mesh) -> Vec<usize> {
 /// One panel's share ∫ (z − z₀) n_z dS of the enclosed volume, by 2×2 Gauss quadrature (exact
 /// for bilinear geometry, whose integrand is a polynomial of degree 3 in each parameter).
 fn panel_volume(mesh: &Mesh, panel: usize, z0: f64) -> f64 {
-    let g = 1.0 / 3f64.sqrt();
     let x = mesh.corners(panel);
-    let mut volume = 0.0;
-    for (s, t) in [(-g, -g), (g, -g), (g, g), (-g, g)] {
-        let n = [
-            0.25 * (1.0 - s) * (1.0 - t),
-            0.25 * (1.0 + s) * (1.0 - t),
-            0.25 * (1.0 + s) * (1.0 + t),
-            0.25 * (1.0 - s) * (1.0 + t),
-        ];
-        let ds = [-(1.0 - t), 1.0 - t, 1.0 + t, -(1.0 + t)].map(|v| 0.25 * v);
-        let dt = [-(1.0 - s), -(1.0 + s), 1.0 + s, 1.0 - s].map(|v| 0.25 * v);
-        let mut pos = [0.0; 3];
-        let mut xs = [0.0; 3];
-        let mut xt = [0.0; 3];
-        for i in 0..4 {
-            for k in 0..3 {
-                pos[k] += n[i] * x[i][k];
-                xs[k] += ds[i] * x[i][k];
-                xt[k] += dt[i] * x[i][k];
-            }
-        }
-        // Weight 1 per point; the Jacobian-scaled normal is xs × xt.
-        volume += (pos[2] - z0) * cross(xs, xt)[2];
-    }
-    volume
+    bilinear::gauss_square(2)
+        .iter()
+        .map(|p| {
+            let z = bilinear::position(&x, &bilinear::shape(p.s, p.t))[2];
+            p.weight * (z - z0) * bilinear::normal(&x, p.s, p.t)[2]
+        })
+        .sum()
 }
 
 fn check_modes(model: &Model) -> Result<(), Invalid> {
