@@ -7,6 +7,22 @@
 //! (a + A) p̈ + d ṗ + c p = f) → [`fmi`] (the FMI 2.0 co-simulation interface, the only module
 //! that knows about FMI) and [`packaging`] (modelDescription.xml and the .fmu archive).
 //! [`example`] generates the bundled container ship of the reference paper.
+//!
+//! From a model file to the wet frequencies (the README's library snippet; tests/docs.rs keeps
+//! the two the same):
+//!
+//! ```rust,no_run
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! use wetmodes::{bem, model::Model, wet};
+//!
+//! let model = Model::from_file("ballast.json".as_ref())?;
+//! let added_mass = bem::generalized_added_mass(&model, &bem::Options::default())?;
+//! let m = (model.generalized_masses(), model.generalized_stiffnesses());
+//! let analysis = wet::analyze(&m.0, &m.1, &added_mass.matrix)?;
+//! println!("wet frequencies {:?} Hz", analysis.frequencies_hz);
+//! # Ok(())
+//! # }
+//! ```
 
 //!
 //! `unsafe` is fenced by the compiler: the crate denies it, every module but [`fmi`] forbids it
