@@ -524,3 +524,73 @@ pub(crate) fn normal_velocity_moments(mesh: &Mesh, modes: &[DryMode]) -> Vec<f64
     }
     w
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit cube [0, 1]³, outward normals, in unbounded fluid: 8 corner nodes.
+    fn cube() -> Mesh {
+        Mesh {
+            nodes: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0],
+                [1.0, 0.0, 1.0],
+                [1.0, 1.0, 1.0],
+                [0.0, 1.0, 1.0],
+            ],
+            panels: vec![
+                [0, 3, 2, 1],
+                [4, 5, 6, 7],
+                [0, 1, 5, 4],
+                [3, 7, 6, 2],
+                [0, 4, 7, 3],
+                [1, 2, 6, 5],
+            ],
+        }
+    }
+
+    /// Assembled on the cube in unbounded fluid, every row has the free term of a convex
+    /// corner, the fluid's 7/8 of a small sphere (the quadrature leaves < 1e-6, as in the box
+    /// test of tests/bem_spheroid_box.rs), a unit diagonal after the row scaling and finite
+    /// entries; heave gives opposite right-hand sides at the bottom and the top.
+    #[test]
+    fn cube_rows_have_the_corner_free_term_and_a_unit_diagonal() {
+        let mesh = cube();
+        let mode = DryMode {
+            name: "heave".to_string(),
+            frequency_hz: 0.0,
+            generalized_mass: 1.0,
+            shape: vec![[0.0, 0.0, 1.0]; 8],
+        };
+        let modes = [mode];
+        let disc = Discretization::new(&mesh, &modes);
+        let order: Vec<usize> = (0..8).collect();
+        let target = Target {
+            unknowns: 8,
+            parity: 1.0,
+            modes: 0..1,
+        };
+        let systems = assemble(&mesh, &disc, &Kernel::of_fluid(None), &order, &[target]).unwrap();
+        let system = &systems[0];
+        for i in 0..8 {
+            assert!(
+                (system.free_terms[i] - 0.875).abs() < 1e-6,
+                "{}",
+                system.free_terms[i]
+            );
+            let row = &system.matrix[i * 8..(i + 1) * 8];
+            assert_eq!(row[i], 1.0);
+            assert!(row.iter().all(|k| k.is_finite()));
+        }
+        // Heave of the cube: the bottom nodes (z = 0) have q = −1, the top ones q = +1, so the
+        // right-hand sides of the bottom and top rows are opposite by the cube's symmetry.
+        for (bottom, top) in [(0, 4), (1, 5), (2, 6), (3, 7)] {
+            let (b, t) = (system.rhs[bottom], system.rhs[top]);
+            assert!((b + t).abs() < 1e-12 * b.abs().max(1.0), "{b} vs {t}");
+        }
+    }
+}

@@ -103,3 +103,64 @@ impl Mirror {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::example::bodies;
+
+    /// The floating hemisphere is its own mirror: every node maps to its image and back, and
+    /// exactly half the panels lie on the side y > 0.
+    #[test]
+    fn a_symmetric_mesh_is_detected_with_its_mirror_map() {
+        let mesh = bodies::floating_hemisphere(1.0, 6);
+        let mirror = detect(&mesh).expect("symmetric");
+        for (i, &j) in mirror.node.iter().enumerate() {
+            assert_eq!(mirror.node[j], i);
+            let (p, q) = (mesh.nodes[i], mesh.nodes[j]);
+            assert!((p[0] - q[0]).abs() + (p[1] + q[1]).abs() + (p[2] - q[2]).abs() < 1e-12);
+        }
+        assert_eq!(2 * mirror.half_panels.len(), mesh.panels.len());
+    }
+
+    /// Moving one node off its mirror position makes the mesh asymmetric: no mirror, the full
+    /// system is solved.
+    #[test]
+    fn a_mesh_with_one_node_moved_is_not_symmetric() {
+        let mut mesh = bodies::floating_hemisphere(1.0, 6);
+        let off_plane = mesh.nodes.iter().position(|p| p[1] > 0.1).unwrap();
+        mesh.nodes[off_plane][0] += 1e-3;
+        assert!(detect(&mesh).is_none());
+    }
+
+    /// The two parities of a mode add up to the mode, and each has its parity under the mirror:
+    /// u^±(m(i)) = ±M u^±(i), M = diag(1, −1, 1).
+    #[test]
+    fn mode_parities_add_up_to_the_mode() {
+        let mesh = bodies::floating_hemisphere(1.0, 4);
+        let mirror = detect(&mesh).unwrap();
+        let shape: Vec<[f64; 3]> = mesh
+            .nodes
+            .iter()
+            .map(|p| [p[1] + 0.3 * p[0], p[0] * p[2], 1.0 + p[1]])
+            .collect();
+        let mode = DryMode {
+            name: "test".to_string(),
+            frequency_hz: 1.0,
+            generalized_mass: 1.0,
+            shape,
+        };
+        let modes = std::slice::from_ref(&mode);
+        let plus = &mirror.modes_with_parity(modes, 1.0)[0].shape;
+        let minus = &mirror.modes_with_parity(modes, -1.0)[0].shape;
+        for i in 0..mesh.nodes.len() {
+            let m = mirror.node[i];
+            for k in 0..3 {
+                assert!((plus[i][k] + minus[i][k] - mode.shape[i][k]).abs() < 1e-15);
+                let flip = if k == 1 { -1.0 } else { 1.0 };
+                assert!((plus[m][k] - flip * plus[i][k]).abs() < 1e-15);
+                assert!((minus[m][k] + flip * minus[i][k]).abs() < 1e-15);
+            }
+        }
+    }
+}
