@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use serde_json::json;
 use wetmodes::bem::{self, Solver};
+use wetmodes::hydrostatics::SurfaceHydrostatics;
 use wetmodes::model::Model;
 use wetmodes::wet;
 
@@ -20,12 +21,10 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
     };
     let added = bem::generalized_added_mass(&model, &options)
         .map_err(|e| format!("{}: {e}", path.display()))?;
-    let wet = wet::analyze(
-        &model.generalized_masses(),
-        &model.generalized_stiffnesses(),
-        &added.matrix,
-    )
-    .map_err(|e| format!("{}: wet analysis: {e}", path.display()))?;
+    let wet = wet::analyze_model(&model, &added.matrix)
+        .map_err(|e| format!("{}: wet analysis: {e}", path.display()))?;
+    let rigid_shares =
+        wet::rigid_body_shares(&model.generalized_masses(), &model.rigid_body_modes(), &wet);
     let total_s = start.elapsed().as_secs_f64();
     let dry_hz: Vec<f64> = model.modes.iter().map(|m| m.frequency_hz).collect();
     let m = model.mode_count();
@@ -45,6 +44,7 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
             "wet_modes": rows(&wet.modes),
             "dominant_dry_mode": wet.dominant.iter().map(|d| d.dry_mode).collect::<Vec<_>>(),
             "dominant_share": wet.dominant.iter().map(|d| d.share).collect::<Vec<_>>(),
+            "rigid_body_share": rigid_shares,
             "asymmetry": added.asymmetry,
             "mesh": { "nodes": model.mesh.nodes.len(), "panels": model.mesh.panels.len() },
             "timings_s": {
@@ -75,6 +75,9 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
         "added mass asymmetry ‖A − Aᵀ‖/‖A‖ = {:.2e}",
         added.asymmetry
     );
+    if let Some(line) = hydrostatics_summary(&model) {
+        println!("{line}");
+    }
     println!();
     let labels: Vec<String> = (0..m)
         .map(|r| format!("{} {}", r + 1, model.modes[r].name))
@@ -85,11 +88,40 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
         .max()
         .unwrap_or(0)
         .max("dominant dry mode".len());
+    let rigid_dominated: Vec<usize> = (0..m).filter(|&j| rigid_shares[j] > 0.5).collect();
+    if !rigid_dominated.is_empty() {
+        println!(
+            "rigid-body dominated wet modes (more than half of the motion in rigid-body modes)"
+        );
+        println!(
+            "{:>4}  {:>9}  {:>9}  {:<name_width$}  {:>5}  {:>5}",
+            "wet", "wet Hz", "period s", "dominant dry mode", "share", "rigid"
+        );
+        for &j in &rigid_dominated {
+            let d = wet.dominant[j];
+            let f = wet.frequencies_hz[j];
+            let period = if f > 0.0 {
+                format!("{:9.3}", 1.0 / f)
+            } else {
+                format!("{:>9}", "-")
+            };
+            println!(
+                "{:>4}  {:9.4}  {period}  {:<name_width$}  {:4.0}%  {:4.0}%",
+                j + 1,
+                f,
+                labels[d.dry_mode],
+                100.0 * d.share,
+                100.0 * rigid_shares[j]
+            );
+        }
+        println!();
+        println!("flexible wet modes");
+    }
     println!(
         "{:>4}  {:>9}  {:>9}  {:>7}  {:<name_width$}  {:>5}",
         "wet", "dry Hz", "wet Hz", "wet/dry", "dominant dry mode", "share"
     );
-    for j in 0..m {
+    for j in (0..m).filter(|j| !rigid_dominated.contains(j)) {
         let d = wet.dominant[j];
         let dry = dry_hz[d.dry_mode];
         let ratio = if dry > 0.0 {
@@ -110,6 +142,52 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
     println!(
         "time       assembly {:.2} s, solve {:.2} s, total {:.2} s",
         added.timings.assembly_s, added.timings.solve_s, total_s
+    );
+    Ok(())
+}
+
+/// One line on the hydrostatics of a model with `hydrostatics: true`: waterplane, displacement
+/// against the mass, metacentric heights and the longitudinal offset of B from G.
+fn hydrostatics_summary(model: &Model) -> Option<String> {
+    if model.hydrostatics != wetmodes::model::Hydrostatics::FromSurface {
+        return None;
+    }
+    let (properties, z0) = (model.mass_properties.as_ref()?, model.fluid.free_surface_z?);
+    let surface = SurfaceHydrostatics::of_mesh(&model.mesh, z0);
+    let g = properties.centre_of_gravity;
+    let a = surface.waterplane_area;
+    let [sx, sy] = surface.waterplane_first_moments;
+    let [ixx, iyy, _] = surface.waterplane_second_moments;
+    let (xf, yf) = (sx / a, sy / a);
+    let bg = surface.centre_of_buoyancy[2] - g[2];
+    let gm_t = (iyy - a * yf * yf) / surface.volume + bg;
+    let gm_l = (ixx - a * xf * xf) / surface.volume + bg;
+    Some(format!(
+        "hydrostatics A_wp = {a:.4e} m², ∇ = {:.4e} m³ (ρ∇ = {:.4e} kg, mass {:.4e} kg), \
+         GM_T = {gm_t:.3} m, GM_L = {gm_l:.1} m, LCB − LCG = {:+.3} m (restoring about the \
+         equilibrium: the trim moment is not in it)",
+        surface.volume,
+        model.fluid.density * surface.volume,
+        properties.mass,
+        surface.centre_of_buoyancy[0] - g[0]
+    ))
+}
+
+/// `wetmodes model add-rigid MODEL -o OUT [--no-hydrostatics]`: the model with its six
+/// rigid-body modes appended (from its mass_properties) and hydrostatic restoring.
+pub fn add_rigid(path: &Path, output: &Path, hydrostatics: bool) -> Result<(), String> {
+    let model = Model::from_file(path).map_err(|e| e.to_string())?;
+    let source = path.display().to_string();
+    let out = wetmodes::rigid_body::with_rigid_body_modes(&model, &source, hydrostatics)
+        .map_err(|e| e.to_string())?;
+    std::fs::write(output, out.to_json())
+        .map_err(|e| format!("{}: cannot write the model: {e}", output.display()))?;
+    eprintln!(
+        "wrote {}: {} modes ({} + 6 rigid-body), hydrostatics {}",
+        output.display(),
+        out.mode_count(),
+        model.mode_count(),
+        if hydrostatics { "true" } else { "false" }
     );
     Ok(())
 }

@@ -24,6 +24,9 @@ pub enum Example {
         /// The model file to write (wetmodes-model JSON).
         #[arg(short = 'o', long = "output")]
         output: PathBuf,
+        /// Only the 12 flexible modes (no rigid-body modes, no hydrostatic restoring).
+        #[arg(long)]
+        flexible_only: bool,
     },
 }
 
@@ -68,13 +71,19 @@ pub fn example(example: Example) -> Result<(), String> {
             condition,
             mesh,
             output,
-        } => container_ship(condition.into(), mesh.into(), &output),
+            flexible_only,
+        } => container_ship(condition.into(), mesh.into(), &output, flexible_only),
     }
 }
 
 /// `wetmodes example container-ship --condition C [--mesh M] -o FILE`.
-fn container_ship(condition: Condition, mesh: MeshDensity, output: &Path) -> Result<(), String> {
-    let model = container_ship::generate(condition, mesh).map_err(|e| e.to_string())?;
+fn container_ship(
+    condition: Condition,
+    mesh: MeshDensity,
+    output: &Path,
+    flexible_only: bool,
+) -> Result<(), String> {
+    let model = generated(condition, mesh, flexible_only)?;
     std::fs::write(output, model.to_json())
         .map_err(|e| format!("{}: cannot write the model: {e}", output.display()))?;
     eprintln!(
@@ -87,24 +96,36 @@ fn container_ship(condition: Condition, mesh: MeshDensity, output: &Path) -> Res
     Ok(())
 }
 
-/// `wetmodes paper-tables [--mesh M]`: both conditions through the BEM and the wet analysis,
-/// printed beside the paper's Tables 3 and 4.
-pub fn paper_tables(mesh: MeshArg) -> Result<(), String> {
+/// The container ship floating freely (flexible and rigid-body modes, hydrostatic restoring), or
+/// with its flexible modes only.
+fn generated(
+    condition: Condition,
+    mesh: MeshDensity,
+    flexible_only: bool,
+) -> Result<wetmodes::model::Model, String> {
+    if flexible_only {
+        container_ship::generate(condition, mesh)
+    } else {
+        container_ship::generate_floating(condition, mesh)
+    }
+    .map_err(|e| e.to_string())
+}
+
+/// `wetmodes paper-tables [--mesh M] [--flexible-only]`: both conditions through the BEM and the
+/// wet analysis, printed beside the paper's Tables 3 and 4, then the natural frequencies of the
+/// rigid-body dominated wet modes.
+pub fn paper_tables(mesh: MeshArg, flexible_only: bool) -> Result<(), String> {
     let density = MeshDensity::from(mesh);
     for condition in Condition::ALL {
-        let model = container_ship::generate(condition, density).map_err(|e| e.to_string())?;
+        let model = generated(condition, density, flexible_only)?;
         let options = bem::Options {
             progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
             ..bem::Options::default()
         };
         let added_mass = bem::generalized_added_mass(&model, &options)
             .map_err(|e| format!("{}: BEM: {e}", model.name))?;
-        let analysis = wet::analyze(
-            &model.generalized_masses(),
-            &model.generalized_stiffnesses(),
-            &added_mass.matrix,
-        )
-        .map_err(|e| format!("{}: wet analysis: {e}", model.name))?;
+        let analysis = wet::analyze_model(&model, &added_mass.matrix)
+            .map_err(|e| format!("{}: wet analysis: {e}", model.name))?;
         let rows = paper::compare(condition, &model, &analysis)?;
         let title = format!(
             "{} condition ({} panels, paper {}; draught {:.3} m)",
@@ -114,6 +135,9 @@ pub fn paper_tables(mesh: MeshArg) -> Result<(), String> {
             container_ship::draught(condition).map_err(|e| e.to_string())?
         );
         println!("{}", paper::format_table(&title, &rows));
+        if !flexible_only {
+            println!("{}", paper::format_rigid_body(&model, &analysis));
+        }
     }
     Ok(())
 }

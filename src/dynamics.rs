@@ -1,8 +1,12 @@
 //! Time integration of the wet modal equations (a + A) p̈ + d ṗ + c p = f.
 //!
-//! p are the dry principal coordinates (dimensionless), a = diag(a_r) and c = diag(c_r) the
-//! generalized structural masses (kg·m²) and stiffnesses (N·m), A the generalized added mass at
-//! infinite frequency (kg·m², proportional to the fluid density ρ) and f the generalized forces
+//! p are the dry principal coordinates (dimensionless), a = diag(a_r) the generalized structural
+//! masses (kg·m²), c = diag(c_r) + C_h the generalized stiffness (N·m): the dry stiffnesses and
+//! the hydrostatic restoring C_h of a floating body (zero without it; full and symmetric, it
+//! gives heave, roll and pitch their natural frequencies and leaves surge, sway and yaw at
+//! zero), A the generalized added mass at infinite frequency (kg·m²). A and C_h are both
+//! proportional to the fluid density ρ (C_h is ρ g times the geometry of the wetted surface: the
+//! body is taken to float at the same waterline in any density). f are the generalized forces
 //! (N·m). The damping is given per wet mode: with the wet modes Φ (Φᵀ(a+A)Φ = I,
 //! ΦᵀcΦ = diag(ω_j²)) and the damping ratios ζ_j,
 //!
@@ -44,6 +48,8 @@ pub struct Structure {
     generalized_masses: Vec<f64>,
     generalized_stiffnesses: Vec<f64>,
     added_mass: DMatrix<f64>,
+    /// C_h at the reference density, N·m (zero without hydrostatic restoring).
+    hydrostatic_stiffness: DMatrix<f64>,
     reference_density: f64,
 }
 
@@ -81,13 +87,49 @@ impl Structure {
         Ok(Structure {
             generalized_masses,
             generalized_stiffnesses,
+            hydrostatic_stiffness: DMatrix::zeros(m, m),
             added_mass,
             reference_density,
         })
     }
 
-    /// Computes the added mass of the model's dry modes in its fluid by the BEM.
+    /// The structure with the hydrostatic restoring C_h (M×M, N·m, symmetric) at the reference
+    /// density added to its stiffness.
+    pub fn with_hydrostatic_stiffness(
+        mut self,
+        stiffness: DMatrix<f64>,
+    ) -> Result<Structure, DynamicsError> {
+        let m = self.mode_count();
+        if stiffness.nrows() != m || stiffness.ncols() != m {
+            return Err(DynamicsError(format!(
+                "the hydrostatic stiffness matrix is {}×{} for {m} modes",
+                stiffness.nrows(),
+                stiffness.ncols()
+            )));
+        }
+        if stiffness.iter().any(|v| !v.is_finite()) {
+            return Err(DynamicsError(
+                "the hydrostatic stiffness matrix has non-finite entries".to_string(),
+            ));
+        }
+        self.hydrostatic_stiffness = stiffness;
+        Ok(self)
+    }
+
+    /// The generalized stiffness c(ρ) = diag(c_r) + (ρ/ρ_ref) C_h in N·m.
+    pub fn stiffness(&self, rho: f64) -> DMatrix<f64> {
+        let mut c = &self.hydrostatic_stiffness * (rho / self.reference_density);
+        for (r, k) in self.generalized_stiffnesses.iter().enumerate() {
+            c[(r, r)] += k;
+        }
+        c
+    }
+
+    /// Computes the added mass of the model's dry modes in its fluid by the BEM, and its
+    /// hydrostatic restoring ([`crate::hydrostatics::generalized_restoring`]).
     pub fn from_model(model: &Model, options: &bem::Options) -> Result<Structure, DynamicsError> {
+        let restoring = crate::hydrostatics::generalized_restoring(model)
+            .map_err(|e| DynamicsError(e.to_string()))?;
         let added = bem::generalized_added_mass(model, options)
             .map_err(|e| DynamicsError(format!("added mass: {e}")))?;
         Structure::new(
@@ -95,7 +137,8 @@ impl Structure {
             model.generalized_stiffnesses(),
             added.matrix,
             model.fluid.density,
-        )
+        )?
+        .with_hydrostatic_stiffness(restoring)
     }
 
     /// Number of dry modes M.
@@ -209,9 +252,9 @@ struct WetModes {
 impl WetModes {
     fn new(structure: &Structure, parameters: &Parameters) -> Result<WetModes, DynamicsError> {
         let added_mass = structure.added_mass(parameters.rho);
-        let analysis = wet::analyze(
+        let analysis = wet::analyze_with_stiffness(
             &structure.generalized_masses,
-            &structure.generalized_stiffnesses,
+            &structure.stiffness(parameters.rho),
             &added_mass,
         )
         .map_err(|e| DynamicsError(format!("wet analysis: {e}")))?;
@@ -686,7 +729,7 @@ impl Simulator {
             .to_vec()
     }
 
-    /// The mechanical energy ½ ṗᵀ(a+A)ṗ + ½ pᵀcp = ½ Σ (q̇_j² + ω_j² q_j²) in J.
+    /// The mechanical energy ½ ṗᵀ(a+A)ṗ + ½ pᵀcp (c with the hydrostatic restoring) = ½ Σ (q̇_j² + ω_j² q_j²) in J.
     pub fn energy(&self) -> f64 {
         0.5 * (0..self.mode_count())
             .map(|j| self.qdot[j].powi(2) + (self.wet.omega[j] * self.q[j]).powi(2))

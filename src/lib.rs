@@ -13,6 +13,8 @@ pub mod dynamics;
 pub mod example;
 pub mod fmi;
 mod geometry;
+pub mod hydrostatics;
 pub mod model;
 pub mod packaging;
+pub mod rigid_body;
 pub mod wet;

@@ -46,9 +46,34 @@ enum Command {
         /// The wetted-surface mesh density.
         #[arg(long, value_enum, default_value = "paper")]
         mesh: cli_example::MeshArg,
+        /// The 12 flexible modes only: no rigid-body modes, no hydrostatic restoring.
+        #[arg(long)]
+        flexible_only: bool,
     },
     /// Package a model as an FMI 2.0 co-simulation FMU.
     Fmu(cli_fmu::FmuArgs),
+    /// Change a model file.
+    Model {
+        #[command(subcommand)]
+        command: ModelCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum ModelCommand {
+    /// Append the six rigid-body modes built from the model's mass_properties (surge, sway,
+    /// heave; roll, pitch, yaw about the principal axes through G) and turn on the hydrostatic
+    /// restoring.
+    AddRigid {
+        /// The model file (wetmodes-model JSON) with mass_properties.
+        model: PathBuf,
+        /// The model file to write.
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        /// Leave the hydrostatic restoring out (hydrostatics: false).
+        #[arg(long)]
+        no_hydrostatics: bool,
+    },
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -76,8 +101,19 @@ fn main() -> ExitCode {
             tolerance,
         } => cli::analyze(&model, json, solver.with_tolerance(tolerance)),
         Command::Example { example } => cli_example::example(example),
-        Command::PaperTables { mesh } => cli_example::paper_tables(mesh),
+        Command::PaperTables {
+            mesh,
+            flexible_only,
+        } => cli_example::paper_tables(mesh, flexible_only),
         Command::Fmu(args) => cli_fmu::fmu(&args),
+        Command::Model {
+            command:
+                ModelCommand::AddRigid {
+                    model,
+                    output,
+                    no_hydrostatics,
+                },
+        } => cli::add_rigid(&model, &output, !no_hydrostatics),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

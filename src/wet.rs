@@ -1,7 +1,9 @@
 //! Wet analysis: the wet frequencies and mode shapes from [c − ω²(a + A)] p = 0 (paper eq. 18–19).
 //!
-//! a is the diagonal matrix of dry generalized masses (kg·m²), c the diagonal matrix of dry
-//! generalized stiffnesses (N·m), A the generalized added mass (kg·m²). Because a + A is
+//! a is the diagonal matrix of dry generalized masses (kg·m²), c the generalized stiffness (N·m):
+//! diagonal from the dry frequencies, or a full symmetric matrix when the hydrostatic restoring
+//! of a floating body is added to it ([`analyze_with_stiffness`]), A the generalized added mass
+//! (kg·m²). Because a + A is
 //! symmetric positive definite and c is symmetric positive semi-definite, the problem is a
 //! symmetric-definite generalized eigenproblem: with the Cholesky factor a + A = L Lᵀ it becomes
 //! the ordinary symmetric eigenproblem (L⁻¹ c L⁻ᵀ) v = ω² v, and p = L⁻ᵀ v.
@@ -10,7 +12,7 @@ use std::fmt;
 
 use nalgebra::DMatrix;
 
-use crate::model::DryMode;
+use crate::model::{DryMode, Model};
 
 /// The dry mode that contributes most to a wet mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,6 +48,10 @@ impl fmt::Display for WetError {
 
 impl std::error::Error for WetError {}
 
+/// An ω² below this fraction of the largest is a zero root (round-off of the eigensolver, about
+/// 1e-16 relative, amplified by the condition of a + A).
+const ZERO_ROOT: f64 = 1e-12;
+
 /// Solves c p = ω² (a + A) p for the wet frequencies and modes.
 ///
 /// `generalized_masses` a_r > 0 (kg·m²), `generalized_stiffnesses` c_r ≥ 0 (N·m), `added_mass`
@@ -56,11 +62,58 @@ pub fn analyze(
     added_mass: &DMatrix<f64>,
 ) -> Result<WetAnalysis, WetError> {
     let m = generalized_masses.len();
-    if generalized_stiffnesses.len() != m || added_mass.nrows() != m || added_mass.ncols() != m {
+    if generalized_stiffnesses.len() != m {
         return Err(WetError(format!(
-            "inconsistent sizes: {} generalized masses, {} stiffnesses, added mass {}×{}",
+            "inconsistent sizes: {} generalized masses, {} stiffnesses",
             m,
             generalized_stiffnesses.len(),
+        )));
+    }
+    for (r, &c) in generalized_stiffnesses.iter().enumerate() {
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(WetError(format!(
+                "mode {}: generalized stiffness {c} is negative or not finite",
+                r + 1
+            )));
+        }
+    }
+    let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
+        generalized_stiffnesses,
+    ));
+    analyze_with_stiffness(generalized_masses, &stiffness, added_mass)
+}
+
+/// The wet analysis of a model with its added mass A (kg·m², M×M at the model's density): the
+/// stiffness is the dry stiffness plus the model's hydrostatic restoring
+/// ([`crate::hydrostatics::generalized_restoring`]).
+pub fn analyze_model(model: &Model, added_mass: &DMatrix<f64>) -> Result<WetAnalysis, WetError> {
+    let mut stiffness =
+        crate::hydrostatics::generalized_restoring(model).map_err(|e| WetError(e.to_string()))?;
+    for (r, c) in model.generalized_stiffnesses().into_iter().enumerate() {
+        stiffness[(r, r)] += c;
+    }
+    analyze_with_stiffness(&model.generalized_masses(), &stiffness, added_mass)
+}
+
+/// Solves c p = ω² (a + A) p with a full symmetric generalized stiffness c (M×M, N·m), e.g. the
+/// dry stiffness plus the hydrostatic restoring: c must be positive semi-definite (a floating
+/// body that capsizes, with a negative metacentric height, is an error naming the wet mode).
+pub fn analyze_with_stiffness(
+    generalized_masses: &[f64],
+    stiffness: &DMatrix<f64>,
+    added_mass: &DMatrix<f64>,
+) -> Result<WetAnalysis, WetError> {
+    let m = generalized_masses.len();
+    if stiffness.nrows() != m
+        || stiffness.ncols() != m
+        || added_mass.nrows() != m
+        || added_mass.ncols() != m
+    {
+        return Err(WetError(format!(
+            "inconsistent sizes: {} generalized masses, stiffness {}×{}, added mass {}×{}",
+            m,
+            stiffness.nrows(),
+            stiffness.ncols(),
             added_mass.nrows(),
             added_mass.ncols()
         )));
@@ -68,23 +121,24 @@ pub fn analyze(
     if m == 0 {
         return Err(WetError("no modes".to_string()));
     }
-    for (r, (&a, &c)) in generalized_masses
-        .iter()
-        .zip(generalized_stiffnesses)
-        .enumerate()
-    {
+    for (r, &a) in generalized_masses.iter().enumerate() {
         if !(a.is_finite() && a > 0.0) {
             return Err(WetError(format!(
                 "mode {}: generalized mass {a} is not positive",
                 r + 1
             )));
         }
-        if !(c.is_finite() && c >= 0.0) {
-            return Err(WetError(format!(
-                "mode {}: generalized stiffness {c} is negative or not finite",
-                r + 1
-            )));
-        }
+    }
+    if stiffness.iter().any(|x| !x.is_finite()) {
+        return Err(WetError(
+            "the stiffness matrix has non-finite entries".to_string(),
+        ));
+    }
+    let scale = stiffness.amax();
+    if (stiffness - stiffness.transpose()).amax() > 1e-12 * scale {
+        return Err(WetError(
+            "the stiffness matrix is not symmetric".to_string(),
+        ));
     }
     if added_mass.iter().any(|x| !x.is_finite()) {
         return Err(WetError(
@@ -102,12 +156,9 @@ pub fn analyze(
         WetError("the total generalized mass a + A is not positive definite".to_string())
     })?;
     let l = cholesky.l();
-    let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
-        generalized_stiffnesses,
-    ));
     // S = L⁻¹ c L⁻ᵀ, formed by two triangular solves.
     let l_inv_c = l
-        .solve_lower_triangular(&stiffness)
+        .solve_lower_triangular(stiffness)
         .expect("the Cholesky factor has a positive diagonal");
     let s = l
         .solve_lower_triangular(&l_inv_c.transpose())
@@ -133,7 +184,14 @@ pub fn analyze(
                 j + 1
             )));
         }
-        frequencies_hz.push(lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
+        // Within round-off of the largest (the eigensolver's noise on a zero root of a full
+        // stiffness matrix) ω² is zero: a rigid-body mode without restoring.
+        let lambda = if lambda <= ZERO_ROOT * largest {
+            0.0
+        } else {
+            lambda
+        };
+        frequencies_hz.push(lambda.sqrt() / (2.0 * std::f64::consts::PI));
         let v = eigen.eigenvectors.column(k).into_owned();
         let mut p = lt
             .solve_upper_triangular(&v)
@@ -163,6 +221,27 @@ pub fn analyze(
         modes,
         dominant,
     })
+}
+
+/// The share of each wet mode carried by the rigid-body dry modes (those of frequency 0), 0..1:
+/// Σ_rigid a_r p_r² / Σ_s a_s p_s², the fraction of its dry-structure kinetic energy in
+/// rigid-body motion. A wet mode with a share above ½ is rigid-body dominated.
+pub fn rigid_body_shares(
+    generalized_masses: &[f64],
+    rigid: &[bool],
+    analysis: &WetAnalysis,
+) -> Vec<f64> {
+    (0..analysis.modes.ncols())
+        .map(|j| {
+            let energy = |r: usize| generalized_masses[r] * analysis.modes[(r, j)].powi(2);
+            let total: f64 = (0..generalized_masses.len()).map(energy).sum();
+            let in_rigid: f64 = (0..generalized_masses.len())
+                .filter(|&r| rigid[r])
+                .map(energy)
+                .sum();
+            in_rigid / total
+        })
+        .collect()
 }
 
 /// The wet mode shapes on the mesh nodes (eq. 19): ū_j = Σ_r u_r Φ_rj, in m per unit wet

@@ -8,6 +8,7 @@
 //! - [`beam`]: the free–free Timoshenko hull-girder beam and its dry modes.
 //! - [`dry_modes`]: the beam modes as displacements of the mesh nodes.
 //! - [`paper`]: the paper's Tables 3 and 4 and the comparison with them.
+//! - [`rigid_body`]: the mass properties from the beam's mass, for the rigid-body modes.
 //!
 //! The full-load condition floats at the design draught of 10 m (where the hull's displacement
 //! equals its weight, 31 593 t); the ballast condition (20 783.5 t) floats at the even-keel
@@ -20,6 +21,7 @@ pub mod hydrostatics;
 pub mod loading;
 pub mod mesh;
 pub mod paper;
+pub mod rigid_body;
 
 use std::fmt;
 
@@ -103,9 +105,23 @@ pub fn beam(condition: Condition) -> beam::Beam {
     beam::Beam::new(beam::HULL_GIRDER, &condition.items(), BEAM_ELEMENTS)
 }
 
+/// The container ship floating freely: [`generate`] with the six rigid-body modes of its mass
+/// properties appended after the flexible modes (surge, sway, heave, roll, pitch, yaw; see
+/// [`crate::rigid_body`]) and the hydrostatic restoring computed from the wetted surface.
+pub fn generate_floating(
+    condition: Condition,
+    density: MeshDensity,
+) -> Result<Model, GenerateError> {
+    let model = generate(condition, density)?;
+    crate::rigid_body::with_rigid_body_modes(&model, "generated container ship", true)
+        .map_err(|e| GenerateError(e.to_string()))
+}
+
 /// Generates the validated model of the container ship in a loading condition: the wetted
-/// surface below its waterline (free surface z = 0, sea water 1025 kg/m³) and the first
-/// [`dry_modes::MODE_COUNT`] flexible dry modes of the beam, scaled to a_r = 1 t·m².
+/// surface below its waterline (free surface z = 0, sea water 1025 kg/m³), the first
+/// [`dry_modes::MODE_COUNT`] flexible dry modes of the beam, scaled to a_r = 1 t·m², and the
+/// mass properties of the beam's masses ([`rigid_body::mass_properties`]); no rigid-body modes
+/// and no hydrostatic restoring (see [`generate_floating`]).
 pub fn generate(condition: Condition, density: MeshDensity) -> Result<Model, GenerateError> {
     let draught = draught(condition)?;
     let mesh = mesh::wetted_surface(draught, density.resolution(condition));
@@ -137,5 +153,12 @@ pub fn generate(condition: Condition, density: MeshDensity) -> Result<Model, Gen
         mesh,
         dry,
     )
+    .and_then(|model| {
+        model.with_rigid_body(
+            "generated container ship",
+            Some(rigid_body::mass_properties(&beam, draught)),
+            crate::model::Hydrostatics::None,
+        )
+    })
     .map_err(|e| GenerateError(e.to_string()))
 }

@@ -9,6 +9,7 @@
 //! [`Model::validate`] before using it, and the BEM validates its input again itself, so no
 //! invariant it relies on (shape counts, node indices) can be broken unnoticed.
 
+mod mass_properties;
 mod mesh;
 mod modes;
 mod validate;
@@ -18,6 +19,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use mass_properties::{Hydrostatics, MassProperties};
 pub use mesh::{Mesh, Panel};
 pub use modes::DryMode;
 
@@ -56,6 +58,10 @@ pub struct Model {
     pub mesh: Mesh,
     /// The dry modes; every shape has one displacement per mesh node.
     pub modes: Vec<DryMode>,
+    /// The rigid-body mass properties of the floating structure, if given (`mass_properties`).
+    pub mass_properties: Option<MassProperties>,
+    /// The hydrostatic restoring (`hydrostatics`: absent or false, true, or a matrix).
+    pub hydrostatics: Hydrostatics,
 }
 
 /// Why a model was rejected. The message names the source (file), the item and what is wrong.
@@ -86,6 +92,10 @@ struct ModelFile {
     fluid: Fluid,
     mesh: Mesh,
     modes: Vec<DryMode>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mass_properties: Option<MassProperties>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    hydrostatics: Option<mass_properties::HydrostaticsField>,
 }
 
 impl Model {
@@ -104,9 +114,24 @@ impl Model {
             fluid,
             mesh,
             modes,
+            mass_properties: None,
+            hydrostatics: Hydrostatics::None,
         };
         model.validate(source)?;
         Ok(model)
+    }
+
+    /// The model with `mass_properties` and `hydrostatics` set, validated again.
+    pub fn with_rigid_body(
+        mut self,
+        source: &str,
+        mass_properties: Option<MassProperties>,
+        hydrostatics: Hydrostatics,
+    ) -> Result<Model, ModelError> {
+        self.mass_properties = mass_properties;
+        self.hydrostatics = hydrostatics;
+        self.validate(source)?;
+        Ok(self)
     }
 
     /// Checks every invariant of a model (see the module `validate`); `source` names it in the
@@ -152,14 +177,20 @@ impl Model {
         }
         let file: ModelFile = serde_json::from_value(header)
             .map_err(|e| error(format!("does not match the model format: {e}")))?;
-        Model::new(
-            source,
-            file.name,
-            file.description,
-            file.fluid,
-            file.mesh,
-            file.modes,
-        )
+        let model = Model {
+            name: file.name,
+            description: file.description,
+            fluid: file.fluid,
+            mesh: file.mesh,
+            modes: file.modes,
+            mass_properties: file.mass_properties,
+            hydrostatics: file
+                .hydrostatics
+                .map(Hydrostatics::from)
+                .unwrap_or_default(),
+        };
+        model.validate(source)?;
+        Ok(model)
     }
 
     /// Reads and validates a model file.
@@ -182,6 +213,8 @@ impl Model {
             fluid: self.fluid.clone(),
             mesh: self.mesh.clone(),
             modes: self.modes.clone(),
+            mass_properties: self.mass_properties.clone(),
+            hydrostatics: self.hydrostatics.field(),
         };
         serde_json::to_string(&file).expect("a model always serializes")
     }
@@ -194,6 +227,11 @@ impl Model {
     /// Generalized masses a_r in kg·m², one per dry mode.
     pub fn generalized_masses(&self) -> Vec<f64> {
         self.modes.iter().map(|m| m.generalized_mass).collect()
+    }
+
+    /// For each dry mode, whether it is a rigid-body mode (dry frequency 0).
+    pub fn rigid_body_modes(&self) -> Vec<bool> {
+        self.modes.iter().map(|m| m.frequency_hz == 0.0).collect()
     }
 
     /// Generalized stiffnesses c_r = (2π f_r)² a_r in N·m, one per dry mode.

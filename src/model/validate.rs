@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use super::{Model, mesh::Mesh};
+use super::{Hydrostatics, Model, mesh::Mesh};
 use crate::geometry::{angle_degrees, cross, distance, dot, norm, sub};
 
 /// A panel whose two triangles (split along a diagonal) meet at more than this angle is
@@ -28,7 +28,68 @@ pub(super) fn validate(model: &Model) -> Result<(), String> {
     }
     check_edges(&model.mesh, model.fluid.free_surface_z)?;
     check_normals_point_into_fluid(&model.mesh, model.fluid.free_surface_z)?;
-    check_modes(model)
+    check_modes(model)?;
+    check_rigid_body(model)
+}
+
+/// `mass_properties` must describe a body; `hydrostatics: true` needs them; a given restoring
+/// matrix is M×M, finite and symmetric.
+fn check_rigid_body(model: &Model) -> Result<(), String> {
+    if let Some(mass_properties) = &model.mass_properties {
+        mass_properties.check()?;
+    }
+    match &model.hydrostatics {
+        Hydrostatics::None => Ok(()),
+        Hydrostatics::FromSurface => {
+            if model.mass_properties.is_none() {
+                return Err(
+                    "hydrostatics: true needs the mass_properties (mass, centre of gravity,                      inertia) of the floating body"
+                        .to_string(),
+                );
+            }
+            if model.fluid.free_surface_z.is_none() {
+                return Err(
+                    "hydrostatics: true needs a free surface (free_surface_z is null)".to_string(),
+                );
+            }
+            Ok(())
+        }
+        Hydrostatics::Given(matrix) => {
+            let m = model.modes.len();
+            if matrix.len() != m || matrix.iter().any(|row| row.len() != m) {
+                let columns: Vec<usize> = matrix.iter().map(Vec::len).collect();
+                return Err(format!(
+                    "hydrostatics: the given matrix must be {m}×{m} (one row and column per                      mode), it has {} rows of {columns:?} entries",
+                    matrix.len()
+                ));
+            }
+            let scale = matrix.iter().flatten().fold(0.0_f64, |a, v| a.max(v.abs()));
+            for r in 0..m {
+                for c in 0..m {
+                    if !matrix[r][c].is_finite() {
+                        return Err(format!(
+                            "hydrostatics: entry ({}, {}) = {} is not finite",
+                            r + 1,
+                            c + 1,
+                            matrix[r][c]
+                        ));
+                    }
+                    if (matrix[r][c] - matrix[c][r]).abs() > 1e-12 * scale {
+                        return Err(format!(
+                            "hydrostatics: the given matrix is not symmetric: entry ({}, {}) is                              {} but ({}, {}) is {}",
+                            r + 1,
+                            c + 1,
+                            matrix[r][c],
+                            c + 1,
+                            r + 1,
+                            matrix[c][r]
+                        ));
+                    }
+                }
+            }
+            Ok(())
+        }
+    }
 }
 
 fn check_fluid(model: &Model) -> Result<(), String> {

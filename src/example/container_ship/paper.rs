@@ -97,10 +97,12 @@ pub struct Comparison {
     pub wet_hz: Option<f64>,
 }
 
-/// The index of the model's dry mode matched with a paper's mode: by family (told by the
-/// name: ours have "vertical bending" in the names of vertical modes) and order.
+/// The index of the model's dry mode matched with a paper's mode: among the flexible modes
+/// (rigid-body modes have frequency 0), by family (told by the name: ours have "vertical
+/// bending" in the names of vertical modes) and order.
 pub fn matched_dry_mode(model: &Model, paper: &PaperMode) -> Result<usize, String> {
     let mut family: Vec<usize> = (0..model.modes.len())
+        .filter(|&r| model.modes[r].frequency_hz > 0.0)
         .filter(|&r| {
             let vertical = model.modes[r].name.contains("vertical bending");
             vertical == (paper.family == Family::Vertical)
@@ -202,6 +204,51 @@ pub fn format_table(title: &str, rows: &[Comparison]) -> String {
             ratio,
             p.wet_bem_hz / p.in_vacuo_fem_hz
         );
+    }
+    out
+}
+
+/// The rigid-body dominated wet modes of a floating model (more than half of their motion in
+/// the rigid-body dry modes) as text lines: frequency, period and dominant dry mode; zero-
+/// frequency modes (surge, sway, yaw without restoring) are listed by name only.
+pub fn format_rigid_body(model: &Model, wet: &WetAnalysis) -> String {
+    let masses = model.generalized_masses();
+    let shares = crate::wet::rigid_body_shares(&masses, &model.rigid_body_modes(), wet);
+    let mut out = String::new();
+    let mut free = Vec::new();
+    let _ = writeln!(
+        out,
+        "rigid-body wet modes (hydrostatic restoring; the wet mode's share in rigid-body motion):"
+    );
+    for (j, &share) in shares.iter().enumerate() {
+        if share <= 0.5 {
+            continue;
+        }
+        let name = &model.modes[wet.dominant[j].dry_mode].name;
+        let f = wet.frequencies_hz[j];
+        if f == 0.0 {
+            free.push(name.as_str());
+            continue;
+        }
+        // The two largest contributions, to show heave–pitch coupling.
+        let mut parts: Vec<(usize, f64)> = (0..masses.len())
+            .map(|r| (r, masses[r] * wet.modes[(r, j)].powi(2)))
+            .collect();
+        let total: f64 = parts.iter().map(|p| p.1).sum();
+        parts.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let _ = writeln!(
+            out,
+            "  {f:.4} Hz, period {:6.2} s: {} {:.0} %, {} {:.0} % (rigid-body share {:.1} %)",
+            1.0 / f,
+            model.modes[parts[0].0].name,
+            100.0 * parts[0].1 / total,
+            model.modes[parts[1].0].name,
+            100.0 * parts[1].1 / total,
+            100.0 * share
+        );
+    }
+    if !free.is_empty() {
+        let _ = writeln!(out, "  no restoring: {}", free.join(", "));
     }
     out
 }
