@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use wetmodes::example::container_ship::{Condition, MeshDensity, generate};
+use wetmodes::example::container_ship::{Condition, MeshDensity, generate_floating};
 use wetmodes::model::Model;
 
 fn out_dir() -> PathBuf {
@@ -43,7 +43,8 @@ fn writes_the_library_model_deterministically() {
     }
     let text = std::fs::read_to_string(&a).unwrap();
     assert_eq!(text, std::fs::read_to_string(&b).unwrap());
-    let expected = generate(Condition::Ballast, MeshDensity::Coarse).unwrap();
+    // The CLI writes the freely floating ship (flexible and rigid-body modes) by default.
+    let expected = generate_floating(Condition::Ballast, MeshDensity::Coarse).unwrap();
     assert_eq!(text, expected.to_json());
     let model = Model::from_file(&a).unwrap();
     assert_eq!(model.name, "container-ship-ballast");
