@@ -31,9 +31,8 @@
 //! lowest vertical modes of long, flexible hulls: for the 2-node mode of the bundled ship the
 //! waterplane term is about ω_heave²/ω_2-node² ≈ 1.7 % of its wet stiffness.
 
-use std::fmt;
-
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector6};
+use thiserror::Error;
 
 use crate::model::{Hydrostatics, MassProperties, Mesh, Model};
 
@@ -49,16 +48,20 @@ pub const EQUILIBRIUM_TOLERANCE: f64 = 0.01;
 pub const RIGID_FIT_TOLERANCE: f64 = 1e-6;
 
 /// Why the hydrostatic restoring could not be computed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct HydrostaticsError(pub String);
-
-impl fmt::Display for HydrostaticsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum HydrostaticsError {
+    #[error("hydrostatics: true needs mass_properties and a free surface")]
+    Incomplete,
+    /// The weight is not the buoyancy: the body does not float at this waterline.
+    #[error(
+        "hydrostatics: the mass {mass:.6e} kg differs from the displacement ρ∇ = \
+         {displacement:.6e} kg of the wetted surface by {:+.2} % (at most {} % for a body \
+         floating in equilibrium)",
+        100.0 * (.mass / .displacement - 1.0),
+        100.0 * EQUILIBRIUM_TOLERANCE
+    )]
+    NotInEquilibrium { mass: f64, displacement: f64 },
 }
-
-impl std::error::Error for HydrostaticsError {}
 
 /// The waterplane and the displaced volume of a wetted-surface mesh, in the model's axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -245,12 +248,7 @@ pub fn generalized_restoring(model: &Model) -> Result<DMatrix<f64>, Hydrostatics
             let (properties, free_surface_z) =
                 match (&model.mass_properties, model.fluid.free_surface_z) {
                     (Some(p), Some(z)) => (p, z),
-                    _ => {
-                        return Err(HydrostaticsError(
-                            "hydrostatics: true needs mass_properties and a free surface"
-                                .to_string(),
-                        ));
-                    }
+                    _ => return Err(HydrostaticsError::Incomplete),
                 };
             let surface = SurfaceHydrostatics::of_mesh(&model.mesh, free_surface_z);
             check_equilibrium(&surface, model.fluid.density, properties)?;
@@ -279,16 +277,12 @@ fn check_equilibrium(
     density: f64,
     properties: &MassProperties,
 ) -> Result<(), HydrostaticsError> {
-    let buoyancy = density * surface.volume;
-    let difference = properties.mass / buoyancy - 1.0;
-    if difference.abs() > EQUILIBRIUM_TOLERANCE {
-        return Err(HydrostaticsError(format!(
-            "hydrostatics: the mass {:.6e} kg differs from the displacement ρ∇ = {buoyancy:.6e} kg \
-             of the wetted surface by {:+.2} % (at most {} % for a body floating in equilibrium)",
-            properties.mass,
-            100.0 * difference,
-            100.0 * EQUILIBRIUM_TOLERANCE
-        )));
+    let displacement = density * surface.volume;
+    if (properties.mass / displacement - 1.0).abs() > EQUILIBRIUM_TOLERANCE {
+        return Err(HydrostaticsError::NotInEquilibrium {
+            mass: properties.mass,
+            displacement,
+        });
     }
     Ok(())
 }

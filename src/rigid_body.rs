@@ -17,7 +17,7 @@
 //! rigid-body motion would need the full generalized mass matrix, which the format does not
 //! carry.
 
-use crate::model::{DryMode, Hydrostatics, MassProperties, Mesh, Model, ModelError};
+use crate::model::{DryMode, Hydrostatics, Invalid, MassProperties, Mesh, Model, ModelError};
 
 /// The names of the six rigid-body modes, in the order they are appended.
 pub const NAMES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
@@ -72,23 +72,16 @@ pub fn with_rigid_body_modes(
     source: &str,
     restoring: bool,
 ) -> Result<Model, ModelError> {
-    let error = |message: String| ModelError {
-        source: source.to_string(),
-        message,
+    let error = |invalid: Invalid| ModelError {
+        origin: source.to_string(),
+        kind: invalid.into(),
     };
-    let properties = model.mass_properties.as_ref().ok_or_else(|| {
-        error(
-            "the model has no mass_properties (mass, centre_of_gravity, inertia) to build the \
-             rigid-body modes from"
-                .to_string(),
-        )
-    })?;
+    let properties = model
+        .mass_properties
+        .as_ref()
+        .ok_or_else(|| error(Invalid::NoMassProperties))?;
     if let Hydrostatics::Given(_) = model.hydrostatics {
-        return Err(error(
-            "the model has a given hydrostatics matrix, which does not cover the rigid-body \
-             modes: give it for all modes after adding them, or use hydrostatics: true"
-                .to_string(),
-        ));
+        return Err(error(Invalid::GivenHydrostaticsForNewModes));
     }
     let mut out = model.clone();
     out.modes.extend(rigid_body_modes(&model.mesh, properties));

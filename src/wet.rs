@@ -8,10 +8,10 @@
 //! symmetric-definite generalized eigenproblem: with the Cholesky factor a + A = L Lᵀ it becomes
 //! the ordinary symmetric eigenproblem (L⁻¹ c L⁻ᵀ) v = ω² v, and p = L⁻ᵀ v.
 
-use std::fmt;
-
 use nalgebra::DMatrix;
+use thiserror::Error;
 
+use crate::hydrostatics::HydrostaticsError;
 use crate::model::{DryMode, Model};
 
 /// The dry mode that contributes most to a wet mode.
@@ -36,17 +36,62 @@ pub struct WetAnalysis {
     pub dominant: Vec<DominantMode>,
 }
 
-/// Why the wet analysis failed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct WetError(pub String);
-
-impl fmt::Display for WetError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Why the wet analysis failed. Modes are numbered from 1.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum WetError {
+    #[error(
+        "inconsistent sizes: {masses} generalized masses, {stiffnesses} stiffnesses, added mass \
+         {}×{}",
+        .added_mass.0,
+        .added_mass.1
+    )]
+    Sizes {
+        masses: usize,
+        stiffnesses: usize,
+        added_mass: (usize, usize),
+    },
+    #[error("no modes")]
+    NoModes,
+    #[error("mode {mode}: generalized mass {mass} is not positive")]
+    Mass { mode: usize, mass: f64 },
+    #[error("mode {mode}: generalized stiffness {stiffness} is negative or not finite")]
+    Stiffness { mode: usize, stiffness: f64 },
+    #[error("the added-mass matrix has non-finite entries")]
+    NonFiniteAddedMass,
+    #[error("the total generalized mass a + A is not positive definite")]
+    NotPositiveDefinite,
+    #[error(
+        "wet mode {mode} has ω² = {omega_squared} < 0: the stiffness is not positive semi-definite"
+    )]
+    NegativeStiffness { mode: usize, omega_squared: f64 },
+    #[error(
+        "inconsistent sizes: {masses} generalized masses, stiffness {}×{}, added mass {}×{}",
+        .stiffness.0,
+        .stiffness.1,
+        .added_mass.0,
+        .added_mass.1
+    )]
+    MatrixSizes {
+        masses: usize,
+        stiffness: (usize, usize),
+        added_mass: (usize, usize),
+    },
+    #[error("the stiffness matrix has non-finite entries")]
+    NonFiniteStiffness,
+    /// `row` and `column` are 1-based.
+    #[error(
+        "the stiffness matrix is not symmetric: entry ({row}, {column}) is {value} but \
+         ({column}, {row}) is {transposed}"
+    )]
+    AsymmetricStiffness {
+        row: usize,
+        column: usize,
+        value: f64,
+        transposed: f64,
+    },
+    #[error(transparent)]
+    Hydrostatics(#[from] HydrostaticsError),
 }
-
-impl std::error::Error for WetError {}
 
 /// An ω² below this fraction of the largest is a zero root (round-off of the eigensolver, about
 /// 1e-16 relative, amplified by the condition of a + A).
@@ -62,19 +107,19 @@ pub fn analyze(
     added_mass: &DMatrix<f64>,
 ) -> Result<WetAnalysis, WetError> {
     let m = generalized_masses.len();
-    if generalized_stiffnesses.len() != m {
-        return Err(WetError(format!(
-            "inconsistent sizes: {} generalized masses, {} stiffnesses",
-            m,
-            generalized_stiffnesses.len(),
-        )));
+    if generalized_stiffnesses.len() != m || added_mass.nrows() != m || added_mass.ncols() != m {
+        return Err(WetError::Sizes {
+            masses: m,
+            stiffnesses: generalized_stiffnesses.len(),
+            added_mass: added_mass.shape(),
+        });
     }
     for (r, &c) in generalized_stiffnesses.iter().enumerate() {
         if !(c.is_finite() && c >= 0.0) {
-            return Err(WetError(format!(
-                "mode {}: generalized stiffness {c} is negative or not finite",
-                r + 1
-            )));
+            return Err(WetError::Stiffness {
+                mode: r + 1,
+                stiffness: c,
+            });
         }
     }
     let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
@@ -87,8 +132,7 @@ pub fn analyze(
 /// stiffness is the dry stiffness plus the model's hydrostatic restoring
 /// ([`crate::hydrostatics::generalized_restoring`]).
 pub fn analyze_model(model: &Model, added_mass: &DMatrix<f64>) -> Result<WetAnalysis, WetError> {
-    let mut stiffness =
-        crate::hydrostatics::generalized_restoring(model).map_err(|e| WetError(e.to_string()))?;
+    let mut stiffness = crate::hydrostatics::generalized_restoring(model)?;
     for (r, c) in model.generalized_stiffnesses().into_iter().enumerate() {
         stiffness[(r, r)] += c;
     }
@@ -104,46 +148,42 @@ pub fn analyze_with_stiffness(
     added_mass: &DMatrix<f64>,
 ) -> Result<WetAnalysis, WetError> {
     let m = generalized_masses.len();
-    if stiffness.nrows() != m
-        || stiffness.ncols() != m
-        || added_mass.nrows() != m
-        || added_mass.ncols() != m
-    {
-        return Err(WetError(format!(
-            "inconsistent sizes: {} generalized masses, stiffness {}×{}, added mass {}×{}",
-            m,
-            stiffness.nrows(),
-            stiffness.ncols(),
-            added_mass.nrows(),
-            added_mass.ncols()
-        )));
+    if stiffness.shape() != (m, m) || added_mass.shape() != (m, m) {
+        return Err(WetError::MatrixSizes {
+            masses: m,
+            stiffness: stiffness.shape(),
+            added_mass: added_mass.shape(),
+        });
     }
     if m == 0 {
-        return Err(WetError("no modes".to_string()));
+        return Err(WetError::NoModes);
     }
     for (r, &a) in generalized_masses.iter().enumerate() {
         if !(a.is_finite() && a > 0.0) {
-            return Err(WetError(format!(
-                "mode {}: generalized mass {a} is not positive",
-                r + 1
-            )));
+            return Err(WetError::Mass {
+                mode: r + 1,
+                mass: a,
+            });
         }
     }
     if stiffness.iter().any(|x| !x.is_finite()) {
-        return Err(WetError(
-            "the stiffness matrix has non-finite entries".to_string(),
-        ));
+        return Err(WetError::NonFiniteStiffness);
     }
     let scale = stiffness.amax();
-    if (stiffness - stiffness.transpose()).amax() > 1e-12 * scale {
-        return Err(WetError(
-            "the stiffness matrix is not symmetric".to_string(),
-        ));
+    for r in 0..m {
+        for c in r + 1..m {
+            if (stiffness[(r, c)] - stiffness[(c, r)]).abs() > 1e-12 * scale {
+                return Err(WetError::AsymmetricStiffness {
+                    row: r + 1,
+                    column: c + 1,
+                    value: stiffness[(r, c)],
+                    transposed: stiffness[(c, r)],
+                });
+            }
+        }
     }
     if added_mass.iter().any(|x| !x.is_finite()) {
-        return Err(WetError(
-            "the added-mass matrix has non-finite entries".to_string(),
-        ));
+        return Err(WetError::NonFiniteAddedMass);
     }
 
     let mut total_mass = added_mass.clone();
@@ -152,9 +192,7 @@ pub fn analyze_with_stiffness(
     }
     // Only the symmetric part is meaningful (A is symmetric up to discretization error).
     let total_mass = (&total_mass + total_mass.transpose()) * 0.5;
-    let cholesky = total_mass.cholesky().ok_or_else(|| {
-        WetError("the total generalized mass a + A is not positive definite".to_string())
-    })?;
+    let cholesky = total_mass.cholesky().ok_or(WetError::NotPositiveDefinite)?;
     let l = cholesky.l();
     // S = L⁻¹ c L⁻ᵀ, formed by two triangular solves.
     let l_inv_c = l
@@ -179,10 +217,10 @@ pub fn analyze_with_stiffness(
         // c is positive semi-definite, so ω² ≥ 0 exactly; a negative value is round-off of a
         // rigid-body mode and is only accepted at that size.
         if lambda < -1e-9 * largest {
-            return Err(WetError(format!(
-                "wet mode {} has ω² = {lambda} < 0: the stiffness is not positive semi-definite",
-                j + 1
-            )));
+            return Err(WetError::NegativeStiffness {
+                mode: j + 1,
+                omega_squared: lambda,
+            });
         }
         // Within round-off of the largest (the eigensolver's noise on a zero root of a full
         // stiffness matrix) ω² is zero: a rigid-body mode without restoring.
@@ -341,7 +379,8 @@ mod tests {
     fn an_indefinite_total_mass_is_rejected() {
         let added = DMatrix::from_row_slice(2, 2, &[0.0, 5.0, 5.0, 0.0]);
         let err = analyze(&[1.0, 1.0], &[1.0, 1.0], &added).unwrap_err();
-        assert!(err.0.contains("not positive definite"), "{err}");
+        assert_eq!(err, WetError::NotPositiveDefinite);
+        assert!(err.to_string().contains("not positive definite"), "{err}");
     }
 
     #[test]

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::Invalid;
+
 /// Mass, centre of gravity and inertia tensor of the whole floating structure (hull, cargo,
 /// ballast: everything that moves with it), in the model's axes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -19,54 +21,46 @@ pub struct MassProperties {
 }
 
 impl MassProperties {
-    /// Checks the invariants above; the error names the field and what is wrong.
-    pub fn check(&self) -> Result<(), String> {
+    /// Checks the invariants above.
+    pub fn check(&self) -> Result<(), Invalid> {
         if !(self.mass.is_finite() && self.mass > 0.0) {
-            return Err(format!(
-                "mass_properties: mass {} kg is not a positive number",
-                self.mass
-            ));
+            return Err(Invalid::Mass { mass: self.mass });
         }
         if self.centre_of_gravity.iter().any(|x| !x.is_finite()) {
-            return Err(format!(
-                "mass_properties: centre_of_gravity {:?} is not finite",
-                self.centre_of_gravity
-            ));
+            return Err(Invalid::CentreOfGravity {
+                position: self.centre_of_gravity,
+            });
         }
         let i = &self.inertia;
         if i.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(format!("mass_properties: inertia {i:?} is not finite"));
+            return Err(Invalid::InertiaNotFinite { inertia: *i });
         }
         let scale = i[0][0].abs().max(i[1][1].abs()).max(i[2][2].abs());
         for (r, c) in [(0, 1), (0, 2), (1, 2)] {
             if (i[r][c] - i[c][r]).abs() > 1e-12 * scale {
-                return Err(format!(
-                    "mass_properties: inertia is not symmetric: entry ({}, {}) is {} but ({}, {}) \
-                     is {}",
-                    r + 1,
-                    c + 1,
-                    i[r][c],
-                    c + 1,
-                    r + 1,
-                    i[c][r]
-                ));
+                return Err(Invalid::InertiaNotSymmetric {
+                    row: r + 1,
+                    column: c + 1,
+                    value: i[r][c],
+                    transposed: i[c][r],
+                });
             }
         }
         let moments = self.principal_axes().0;
         if moments.iter().any(|&m| m <= 0.0) {
-            return Err(format!(
-                "mass_properties: inertia {i:?} kg·m² is not positive definite (principal \
-                 moments {moments:?})"
-            ));
+            return Err(Invalid::InertiaNotPositive {
+                inertia: *i,
+                moments,
+            });
         }
         for k in 0..3 {
             let others = moments[(k + 1) % 3] + moments[(k + 2) % 3];
             if moments[k] > others * (1.0 + 1e-9) {
-                return Err(format!(
-                    "mass_properties: no body has the inertia {i:?} kg·m²: its principal moment \
-                     {} exceeds the sum {others} of the other two",
-                    moments[k]
-                ));
+                return Err(Invalid::InertiaTriangle {
+                    inertia: *i,
+                    moment: moments[k],
+                    others,
+                });
             }
         }
         Ok(())

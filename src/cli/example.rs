@@ -1,14 +1,12 @@
-//! The `example` and `paper-tables` subcommands: the bundled container ship and its comparison
-//! with the reference paper's Tables 3 and 4.
+//! `wetmodes example container-ship --condition C [--mesh M] [--flexible-only] -o FILE`: writes a bundled example
+//! model.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
+use anyhow::Context;
 use clap::{Subcommand, ValueEnum};
 
-use wetmodes::bem;
-use wetmodes::example::container_ship::{self, Condition, MeshDensity, paper};
-use wetmodes::wet;
+use wetmodes::example::container_ship::{self, Condition, MeshDensity};
 
 /// The bundled examples.
 #[derive(Subcommand)]
@@ -65,7 +63,7 @@ impl From<MeshArg> for MeshDensity {
 }
 
 /// `wetmodes example ...`.
-pub fn example(example: Example) -> Result<(), String> {
+pub fn run(example: Example) -> anyhow::Result<()> {
     match example {
         Example::ContainerShip {
             condition,
@@ -82,10 +80,10 @@ fn container_ship(
     mesh: MeshDensity,
     output: &Path,
     flexible_only: bool,
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     let model = generated(condition, mesh, flexible_only)?;
     std::fs::write(output, model.to_json())
-        .map_err(|e| format!("{}: cannot write the model: {e}", output.display()))?;
+        .with_context(|| format!("{}: cannot write the model", output.display()))?;
     eprintln!(
         "wrote {}: {} nodes, {} panels, {} dry modes",
         output.display(),
@@ -98,46 +96,14 @@ fn container_ship(
 
 /// The container ship floating freely (flexible and rigid-body modes, hydrostatic restoring), or
 /// with its flexible modes only.
-fn generated(
+pub fn generated(
     condition: Condition,
     mesh: MeshDensity,
     flexible_only: bool,
-) -> Result<wetmodes::model::Model, String> {
+) -> Result<wetmodes::model::Model, container_ship::GenerateError> {
     if flexible_only {
         container_ship::generate(condition, mesh)
     } else {
         container_ship::generate_floating(condition, mesh)
     }
-    .map_err(|e| e.to_string())
-}
-
-/// `wetmodes paper-tables [--mesh M] [--flexible-only]`: both conditions through the BEM and the
-/// wet analysis, printed beside the paper's Tables 3 and 4, then the natural frequencies of the
-/// rigid-body dominated wet modes.
-pub fn paper_tables(mesh: MeshArg, flexible_only: bool) -> Result<(), String> {
-    let density = MeshDensity::from(mesh);
-    for condition in Condition::ALL {
-        let model = generated(condition, density, flexible_only)?;
-        let options = bem::Options {
-            progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
-            ..bem::Options::default()
-        };
-        let added_mass = bem::generalized_added_mass(&model, &options)
-            .map_err(|e| format!("{}: BEM: {e}", model.name))?;
-        let analysis = wet::analyze_model(&model, &added_mass.matrix)
-            .map_err(|e| format!("{}: wet analysis: {e}", model.name))?;
-        let rows = paper::compare(condition, &model, &analysis)?;
-        let title = format!(
-            "{} condition ({} panels, paper {}; draught {:.3} m)",
-            condition.name(),
-            model.mesh.panels.len(),
-            paper::panel_count(condition),
-            container_ship::draught(condition).map_err(|e| e.to_string())?
-        );
-        println!("{}", paper::format_table(&title, &rows));
-        if !flexible_only {
-            println!("{}", paper::format_rigid_body(&model, &analysis));
-        }
-    }
-    Ok(())
 }

@@ -1,9 +1,11 @@
-//! The subcommands of the `wetmodes` binary: each reads its inputs, calls the library and prints.
+//! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T]`: added mass, wet frequencies
+//! and wet modes of a model file, as a table or one JSON object.
 
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
+use anyhow::Context;
 use serde_json::json;
 use wetmodes::bem::{self, Solver};
 use wetmodes::hydrostatics::SurfaceHydrostatics;
@@ -11,18 +13,18 @@ use wetmodes::model::Model;
 use wetmodes::wet;
 
 /// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model.
-pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String> {
+pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
     let start = Instant::now();
-    let model = Model::from_file(path).map_err(|e| e.to_string())?;
+    let model = Model::from_file(path)?;
     let options = bem::Options {
         solver,
         progress: Some(Arc::new(|message: &str| eprintln!("wetmodes: {message}"))),
         ..bem::Options::default()
     };
     let added = bem::generalized_added_mass(&model, &options)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+        .with_context(|| path.display().to_string())?;
     let wet = wet::analyze_model(&model, &added.matrix)
-        .map_err(|e| format!("{}: wet analysis: {e}", path.display()))?;
+        .with_context(|| format!("{}: wet analysis", path.display()))?;
     let rigid_shares =
         wet::rigid_body_shares(&model.generalized_masses(), &model.rigid_body_modes(), &wet);
     let total_s = start.elapsed().as_secs_f64();
@@ -171,23 +173,4 @@ fn hydrostatics_summary(model: &Model) -> Option<String> {
         properties.mass,
         surface.centre_of_buoyancy[0] - g[0]
     ))
-}
-
-/// `wetmodes model add-rigid MODEL -o OUT [--no-hydrostatics]`: the model with its six
-/// rigid-body modes appended (from its mass_properties) and hydrostatic restoring.
-pub fn add_rigid(path: &Path, output: &Path, hydrostatics: bool) -> Result<(), String> {
-    let model = Model::from_file(path).map_err(|e| e.to_string())?;
-    let source = path.display().to_string();
-    let out = wetmodes::rigid_body::with_rigid_body_modes(&model, &source, hydrostatics)
-        .map_err(|e| e.to_string())?;
-    std::fs::write(output, out.to_json())
-        .map_err(|e| format!("{}: cannot write the model: {e}", output.display()))?;
-    eprintln!(
-        "wrote {}: {} modes ({} + 6 rigid-body), hydrostatics {}",
-        output.display(),
-        out.mode_count(),
-        model.mode_count(),
-        if hydrostatics { "true" } else { "false" }
-    );
-    Ok(())
 }
