@@ -69,11 +69,16 @@ fn floating_ship_model_has_rigid_modes_from_its_mass() {
             condition.name(),
             properties.centre_of_gravity
         );
-        assert!(axes[0][1] == 0.0 && tilt.abs() < 10.0);
+        assert!(axes[0][1].abs() < 1e-12 && tilt.abs() < 10.0);
         let restoring = wetmodes::hydrostatics::generalized_restoring(&model).unwrap();
-        // Flexible modes have no restoring, surge and sway none either.
-        for r in 0..14 {
+        // Flexible modes have no restoring (exactly), surge and sway none either (to the
+        // round-off of the rigid fit of their shapes).
+        let scale = restoring.amax();
+        for r in 0..12 {
             assert!(restoring.row(r).iter().all(|&c| c == 0.0), "row {r}");
+        }
+        for r in 12..14 {
+            assert!(restoring.row(r).amax() < 1e-12 * scale, "row {r}");
         }
     }
 }

@@ -114,17 +114,24 @@ fn free_box_heave_roll_pitch_match_the_closed_forms() {
         &[0.0, 0.0, 0.0],
         "surge, sway and yaw have no restoring"
     );
-    let mut expected = [hz(roll_w2), hz(pitch_w2), hz(heave_w2)];
-    expected.sort_by(f64::total_cmp);
-    for (got, want) in f[3..].iter().zip(expected) {
-        eprintln!("wet frequency {got:.9} Hz, closed form {want:.9} Hz");
-        assert!(relative(*got, want) < 1e-9, "{got} vs {want}");
+    let mut expected = [
+        (hz(roll_w2), "roll"),
+        (hz(pitch_w2), "pitch"),
+        (hz(heave_w2), "heave"),
+    ];
+    expected.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (j, (want, name)) in expected.into_iter().enumerate() {
+        let got = f[3 + j];
+        let dominant = &model.modes[analysis.dominant[3 + j].dry_mode].name;
+        eprintln!(
+            "wet frequency {got:.12} Hz ({dominant}), closed form {want:.12} Hz ({name}), \
+             error {:.1e}",
+            relative(got, want)
+        );
+        assert!(relative(got, want) < 1e-9, "{got} vs {want}");
+        // The wet mode is named by its dominant dry mode.
+        assert_eq!(dominant, name);
     }
-    // The wet modes are named by their dominant dry mode: roll, pitch and heave.
-    let names: Vec<&str> = (3..6)
-        .map(|j| model.modes[analysis.dominant[j].dry_mode].name.as_str())
-        .collect();
-    assert_eq!(names, ["roll", "pitch", "heave"]);
     eprintln!(
         "heave period {:.3} s, roll {:.3} s, pitch {:.3} s",
         1.0 / hz(heave_w2),
@@ -203,7 +210,7 @@ fn rigid_modes_follow_the_principal_axes() {
         }
     }
     // Roll is about the axis nearest x, tilted in the x–z plane.
-    assert!(axes[0][0] > 0.9 && axes[0][2].abs() > 0.01 && axes[0][1] == 0.0);
+    assert!(axes[0][0] > 0.9 && axes[0][2].abs() > 0.01 && axes[0][1].abs() < 1e-12);
 }
 
 /// The validation: each message names what is wrong.
