@@ -74,7 +74,7 @@ def test_constant_heave_force_gives_the_static_sinkage(floating):
     exact on its flat panels, its G is above the centre of flotation, so heave does not couple with
     pitch or roll in the restoring. Critical damping in every wet mode and 300 s (the slowest
     restored wet mode, roll, decays as exp(-w t), w > 0.5 rad/s: below exp(-150)) leave round-off;
-    surge, sway and yaw get no force and stay at rest."""
+    surge, sway and yaw get no force but its round-off."""
     _, _, _, fmu = floating
     m = 8
     force = 1.0e6
@@ -86,8 +86,12 @@ def test_constant_heave_force_gives_the_static_sinkage(floating):
     sinkage = force / (DENSITY * GRAVITY * LENGTH * BREADTH)
     heave = result["p[5]"][-1]
     assert abs(heave - sinkage) <= 1e-12 * sinkage, (heave, sinkage)
-    for i in (1, 2, 3, 4, 6, 7, 8):
+    for i in (1, 2, 6, 7):  # flexible modes, roll, pitch: restored, at rest
         assert abs(result[f"p[{i}]"][-1]) <= 1e-12 * sinkage, (i, result[f"p[{i}]"][-1])
+    # Surge, sway, yaw have no restoring: the round-off of the force's projection on them (~1e-16
+    # of F) makes them drift as t^2, measured 1.1e-12 m at 300 s; 1e-9 bounds that round-off.
+    for i in (3, 4, 8):
+        assert abs(result[f"p[{i}]"][-1]) <= 1e-9, (i, result[f"p[{i}]"][-1])
 
 
 def calculated_parameters(fmu, m):
