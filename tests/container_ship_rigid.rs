@@ -58,9 +58,9 @@ fn floating_ship_model_has_rigid_modes_from_its_mass() {
         let (moments, axes) = properties.principal_axes();
         let names: Vec<&str> = model.modes[12..].iter().map(|m| m.name.as_str()).collect();
         assert_eq!(names, ["surge", "sway", "heave", "roll", "pitch", "yaw"]);
-        for k in 0..3 {
+        for (k, &moment) in moments.iter().enumerate() {
             assert_eq!(model.modes[12 + k].generalized_mass, properties.mass);
-            assert_eq!(model.modes[15 + k].generalized_mass, moments[k]);
+            assert_eq!(model.modes[15 + k].generalized_mass, moment);
         }
         // Roll about an axis tilted from x by the product of inertia I_xz (small, in x–z).
         let tilt = axes[0][2].atan2(axes[0][0]).to_degrees();

@@ -207,8 +207,13 @@ pub enum Invalid {
     Mass { mass: f64 },
     #[error("mass_properties: centre_of_gravity {position:?} is not finite")]
     CentreOfGravity { position: [f64; 3] },
-    #[error("mass_properties: inertia {inertia:?} is not finite")]
-    InertiaNotFinite { inertia: [[f64; 3]; 3] },
+    /// `row` and `column` are 1-based.
+    #[error("mass_properties: inertia entry ({row}, {column}) = {value} is not finite")]
+    InertiaNotFinite {
+        row: usize,
+        column: usize,
+        value: f64,
+    },
     /// `row` and `column` are 1-based, as in the message.
     #[error(
         "mass_properties: inertia is not symmetric: entry ({row}, {column}) is {value} but \
@@ -221,22 +226,15 @@ pub enum Invalid {
         transposed: f64,
     },
     #[error(
-        "mass_properties: inertia {inertia:?} kg·m² is not positive definite (principal moments \
-         {moments:?})"
+        "mass_properties: the inertia tensor is not positive definite (principal moments \
+         {moments:?} kg·m²)"
     )]
-    InertiaNotPositive {
-        inertia: [[f64; 3]; 3],
-        moments: [f64; 3],
-    },
+    InertiaNotPositive { moments: [f64; 3] },
     #[error(
-        "mass_properties: no body has the inertia {inertia:?} kg·m²: its principal moment \
-         {moment} exceeds the sum {others} of the other two"
+        "mass_properties: no body has this inertia tensor: its principal moment {moment} kg·m² \
+         exceeds the sum {others} kg·m² of the other two"
     )]
-    InertiaTriangle {
-        inertia: [[f64; 3]; 3],
-        moment: f64,
-        others: f64,
-    },
+    InertiaTriangle { moment: f64, others: f64 },
     #[error(
         "hydrostatics: true needs the mass_properties (mass, centre of gravity, inertia) of the \
          floating body"

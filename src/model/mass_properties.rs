@@ -32,8 +32,14 @@ impl MassProperties {
             });
         }
         let i = &self.inertia;
-        if i.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(Invalid::InertiaNotFinite { inertia: *i });
+        for (r, row) in i.iter().enumerate() {
+            if let Some(c) = row.iter().position(|x| !x.is_finite()) {
+                return Err(Invalid::InertiaNotFinite {
+                    row: r + 1,
+                    column: c + 1,
+                    value: row[c],
+                });
+            }
         }
         let scale = i[0][0].abs().max(i[1][1].abs()).max(i[2][2].abs());
         for (r, c) in [(0, 1), (0, 2), (1, 2)] {
@@ -48,16 +54,12 @@ impl MassProperties {
         }
         let moments = self.principal_axes().0;
         if moments.iter().any(|&m| m <= 0.0) {
-            return Err(Invalid::InertiaNotPositive {
-                inertia: *i,
-                moments,
-            });
+            return Err(Invalid::InertiaNotPositive { moments });
         }
         for k in 0..3 {
             let others = moments[(k + 1) % 3] + moments[(k + 2) % 3];
             if moments[k] > others * (1.0 + 1e-9) {
                 return Err(Invalid::InertiaTriangle {
-                    inertia: *i,
                     moment: moments[k],
                     others,
                 });

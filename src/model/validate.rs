@@ -58,9 +58,8 @@ fn check_rigid_body(model: &Model) -> Result<(), Invalid> {
                 });
             }
             let scale = matrix.iter().flatten().fold(0.0_f64, |a, v| a.max(v.abs()));
-            for r in 0..m {
-                for c in 0..m {
-                    let value = matrix[r][c];
+            for (r, row) in matrix.iter().enumerate() {
+                for (c, &value) in row.iter().enumerate() {
                     if !value.is_finite() {
                         return Err(Invalid::HydrostaticsNotFinite {
                             row: r + 1,
