@@ -27,9 +27,9 @@
 //! restoring coefficients of Bishop and Price for flexible modes (the waterplane term
 //! ρ g ∫ w_r w_s dA and the pressure–normal-rotation terms) need the displacement inside the
 //! waterplane and the divergence of the modes, which a surface mode shape does not carry. They
-//! matter where ρ g A_wp / (a + A)-weighted is not small against ω_r² (a_r + A_rr), i.e. for the
-//! lowest vertical modes of long, flexible hulls: for the 2-node mode of the bundled ship the
-//! waterplane term is about ω_heave²/ω_2-node² ≈ 1.7 % of its wet stiffness.
+//! matter where ρ g A_wp / m is not small against ω_r², i.e. for the lowest vertical modes of
+//! long, flexible hulls: for the 2-node mode of the bundled ship the waterplane term is about
+//! (ω_heave,dry / ω_2-node)² ≈ 1.5 % of its stiffness (an estimate, not computed).
 
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector6};
 use thiserror::Error;
