@@ -43,10 +43,14 @@ pub mod fmi;
 #[forbid(unsafe_code)]
 mod geometry;
 #[forbid(unsafe_code)]
+pub mod hydrostatics;
+#[forbid(unsafe_code)]
 mod linalg;
 #[forbid(unsafe_code)]
 pub mod model;
 #[forbid(unsafe_code)]
 pub mod packaging;
+#[forbid(unsafe_code)]
+pub mod rigid_body;
 #[forbid(unsafe_code)]
 pub mod wet;

@@ -1,7 +1,9 @@
 //! Wet analysis: the wet frequencies and mode shapes from [c − ω²(a + A)] p = 0 (paper eq. 18–19).
 //!
-//! a is the diagonal matrix of dry generalized masses (kg·m²), c the diagonal matrix of dry
-//! generalized stiffnesses (N·m), A the generalized added mass (kg·m²). Because a + A is
+//! a is the diagonal matrix of dry generalized masses (kg·m²), c the generalized stiffness (N·m):
+//! diagonal from the dry frequencies, or a full symmetric matrix when the hydrostatic restoring
+//! of a floating body is added to it ([`analyze_with_stiffness`]), A the generalized added mass
+//! (kg·m²). Because a + A is
 //! symmetric positive definite and c is symmetric positive semi-definite, the problem is a
 //! symmetric-definite generalized eigenproblem: with the Cholesky factor a + A = L Lᵀ it becomes
 //! the ordinary symmetric eigenproblem (L⁻¹ c L⁻ᵀ) v = ω² v, and p = L⁻ᵀ v.
@@ -9,8 +11,9 @@
 use nalgebra::DMatrix;
 use thiserror::Error;
 
+use crate::hydrostatics::HydrostaticsError;
 use crate::linalg;
-use crate::model::DryMode;
+use crate::model::{DryMode, Model};
 
 /// The dry mode that contributes most to a wet mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,7 +68,38 @@ pub enum WetError {
         "wet mode {mode} has ω² = {omega_squared} < 0: the stiffness is not positive semi-definite"
     )]
     NegativeStiffness { mode: usize, omega_squared: f64 },
+    #[error(
+        "inconsistent sizes: {masses} generalized masses, stiffness {}×{}, added mass {}×{}",
+        .stiffness.0,
+        .stiffness.1,
+        .added_mass.0,
+        .added_mass.1
+    )]
+    MatrixSizes {
+        masses: usize,
+        stiffness: (usize, usize),
+        added_mass: (usize, usize),
+    },
+    #[error("the stiffness matrix has non-finite entries")]
+    NonFiniteStiffness,
+    /// `row` and `column` are 1-based.
+    #[error(
+        "the stiffness matrix is not symmetric: entry ({row}, {column}) is {value} but \
+         ({column}, {row}) is {transposed}"
+    )]
+    AsymmetricStiffness {
+        row: usize,
+        column: usize,
+        value: f64,
+        transposed: f64,
+    },
+    #[error(transparent)]
+    Hydrostatics(#[from] HydrostaticsError),
 }
+
+/// An ω² below this fraction of the largest is a zero root (round-off of the eigensolver, about
+/// 1e-16 relative, amplified by the condition of a + A).
+const ZERO_ROOT: f64 = 1e-12;
 
 /// Solves c p = ω² (a + A) p for the wet frequencies and modes.
 ///
@@ -84,25 +118,72 @@ pub fn analyze(
             added_mass: added_mass.shape(),
         });
     }
+    for (r, &c) in generalized_stiffnesses.iter().enumerate() {
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(WetError::Stiffness {
+                mode: r + 1,
+                stiffness: c,
+            });
+        }
+    }
+    let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
+        generalized_stiffnesses,
+    ));
+    analyze_with_stiffness(generalized_masses, &stiffness, added_mass)
+}
+
+/// The wet analysis of a model with its added mass A (kg·m², M×M at the model's density): the
+/// stiffness is the dry stiffness plus the model's hydrostatic restoring
+/// ([`crate::hydrostatics::generalized_restoring`]).
+pub fn analyze_model(model: &Model, added_mass: &DMatrix<f64>) -> Result<WetAnalysis, WetError> {
+    let mut stiffness = crate::hydrostatics::generalized_restoring(model)?;
+    for (r, c) in model.generalized_stiffnesses().into_iter().enumerate() {
+        stiffness[(r, r)] += c;
+    }
+    analyze_with_stiffness(&model.generalized_masses(), &stiffness, added_mass)
+}
+
+/// Solves c p = ω² (a + A) p with a full symmetric generalized stiffness c (M×M, N·m), e.g. the
+/// dry stiffness plus the hydrostatic restoring: c must be positive semi-definite (a floating
+/// body that capsizes, with a negative metacentric height, is an error naming the wet mode).
+pub fn analyze_with_stiffness(
+    generalized_masses: &[f64],
+    stiffness: &DMatrix<f64>,
+    added_mass: &DMatrix<f64>,
+) -> Result<WetAnalysis, WetError> {
+    let m = generalized_masses.len();
+    if stiffness.shape() != (m, m) || added_mass.shape() != (m, m) {
+        return Err(WetError::MatrixSizes {
+            masses: m,
+            stiffness: stiffness.shape(),
+            added_mass: added_mass.shape(),
+        });
+    }
     if m == 0 {
         return Err(WetError::NoModes);
     }
-    for (r, (&a, &c)) in generalized_masses
-        .iter()
-        .zip(generalized_stiffnesses)
-        .enumerate()
-    {
+    for (r, &a) in generalized_masses.iter().enumerate() {
         if !(a.is_finite() && a > 0.0) {
             return Err(WetError::Mass {
                 mode: r + 1,
                 mass: a,
             });
         }
-        if !(c.is_finite() && c >= 0.0) {
-            return Err(WetError::Stiffness {
-                mode: r + 1,
-                stiffness: c,
-            });
+    }
+    if stiffness.iter().any(|x| !x.is_finite()) {
+        return Err(WetError::NonFiniteStiffness);
+    }
+    let scale = stiffness.amax();
+    for r in 0..m {
+        for c in r + 1..m {
+            if (stiffness[(r, c)] - stiffness[(c, r)]).abs() > 1e-12 * scale {
+                return Err(WetError::AsymmetricStiffness {
+                    row: r + 1,
+                    column: c + 1,
+                    value: stiffness[(r, c)],
+                    transposed: stiffness[(c, r)],
+                });
+            }
         }
     }
     if added_mass.iter().any(|x| !x.is_finite()) {
@@ -115,10 +196,7 @@ pub fn analyze(
     }
     // Only the symmetric part is meaningful (A is symmetric up to discretization error).
     let total_mass = (&total_mass + total_mass.transpose()) * 0.5;
-    let stiffness = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(
-        generalized_stiffnesses,
-    ));
-    let eigen = linalg::symmetric_definite_eigen(&stiffness, total_mass.clone())
+    let eigen = linalg::symmetric_definite_eigen(stiffness, total_mass.clone())
         .ok_or(WetError::NotPositiveDefinite)?;
     let largest = eigen
         .values
@@ -138,7 +216,14 @@ pub fn analyze(
                 omega_squared: lambda,
             });
         }
-        frequencies_hz.push(lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
+        // Within round-off of the largest (the eigensolver's noise on a zero root of a full
+        // stiffness matrix) ω² is zero: a rigid-body mode without restoring.
+        let lambda = if lambda <= ZERO_ROOT * largest {
+            0.0
+        } else {
+            lambda
+        };
+        frequencies_hz.push(lambda.sqrt() / (2.0 * std::f64::consts::PI));
         let mut p = eigen.vectors.column(j).into_owned();
         let energy: Vec<f64> = (0..m)
             .map(|r| generalized_masses[r] * p[r] * p[r])
@@ -166,6 +251,27 @@ pub fn analyze(
         dominant,
         total_mass,
     })
+}
+
+/// The share of each wet mode carried by the rigid-body dry modes (those of frequency 0), 0..1:
+/// Σ_rigid a_r p_r² / Σ_s a_s p_s², the fraction of its dry-structure kinetic energy in
+/// rigid-body motion. A wet mode with a share above ½ is rigid-body dominated.
+pub fn rigid_body_shares(
+    generalized_masses: &[f64],
+    rigid: &[bool],
+    analysis: &WetAnalysis,
+) -> Vec<f64> {
+    (0..analysis.modes.ncols())
+        .map(|j| {
+            let energy = |r: usize| generalized_masses[r] * analysis.modes[(r, j)].powi(2);
+            let total: f64 = (0..generalized_masses.len()).map(energy).sum();
+            let in_rigid: f64 = (0..generalized_masses.len())
+                .filter(|&r| rigid[r])
+                .map(energy)
+                .sum();
+            in_rigid / total
+        })
+        .collect()
 }
 
 /// The wet mode shapes on the mesh nodes (eq. 19): ū_j = Σ_r u_r Φ_rj, in m per unit wet
@@ -285,7 +391,6 @@ mod tests {
                 dry_mode: 0,
                 share: 0.8,
             }],
-            total_mass: DMatrix::identity(2, 2),
         };
         let shapes = wet_mode_shapes(&modes, &analysis);
         assert_eq!(shapes, vec![vec![[0.25, 0.0, 0.75]]]);

@@ -1,4 +1,4 @@
-//! `wetmodes example container-ship --condition C [--mesh M] -o FILE`: writes a bundled example
+//! `wetmodes example container-ship --condition C [--mesh M] [--flexible-only] -o FILE`: writes a bundled example
 //! model.
 
 use std::path::{Path, PathBuf};
@@ -22,6 +22,9 @@ pub enum Example {
         /// The model file to write (wetmodes-model JSON).
         #[arg(short = 'o', long = "output")]
         output: PathBuf,
+        /// Only the 12 flexible modes (no rigid-body modes, no hydrostatic restoring).
+        #[arg(long)]
+        flexible_only: bool,
     },
 }
 
@@ -66,13 +69,19 @@ pub fn run(example: Example) -> anyhow::Result<()> {
             condition,
             mesh,
             output,
-        } => container_ship(condition.into(), mesh.into(), &output),
+            flexible_only,
+        } => container_ship(condition.into(), mesh.into(), &output, flexible_only),
     }
 }
 
 /// `wetmodes example container-ship --condition C [--mesh M] -o FILE`.
-fn container_ship(condition: Condition, mesh: MeshDensity, output: &Path) -> anyhow::Result<()> {
-    let model = container_ship::generate(condition, mesh)?;
+fn container_ship(
+    condition: Condition,
+    mesh: MeshDensity,
+    output: &Path,
+    flexible_only: bool,
+) -> anyhow::Result<()> {
+    let model = generated(condition, mesh, flexible_only)?;
     std::fs::write(output, model.to_json())
         .with_context(|| format!("{}: cannot write the model", output.display()))?;
     eprintln!(
@@ -83,4 +92,18 @@ fn container_ship(condition: Condition, mesh: MeshDensity, output: &Path) -> any
         model.mode_count()
     );
     Ok(())
+}
+
+/// The container ship floating freely (flexible and rigid-body modes, hydrostatic restoring), or
+/// with its flexible modes only.
+pub fn generated(
+    condition: Condition,
+    mesh: MeshDensity,
+    flexible_only: bool,
+) -> Result<wetmodes::model::Model, container_ship::GenerateError> {
+    if flexible_only {
+        container_ship::generate(condition, mesh)
+    } else {
+        container_ship::generate_floating(condition, mesh)
+    }
 }

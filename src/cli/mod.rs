@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 mod analyze;
 mod example;
 mod fmu;
+mod model;
 mod paper_tables;
 
 #[derive(Parser)]
@@ -48,9 +49,17 @@ enum Command {
         /// The wetted-surface mesh density.
         #[arg(long, value_enum, default_value = "paper")]
         mesh: example::MeshArg,
+        /// The 12 flexible modes only: no rigid-body modes, no hydrostatic restoring.
+        #[arg(long)]
+        flexible_only: bool,
     },
     /// Package a model as an FMI 2.0 co-simulation FMU.
     Fmu(fmu::FmuArgs),
+    /// Change a model file.
+    Model {
+        #[command(subcommand)]
+        command: model::ModelCommand,
+    },
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -79,8 +88,12 @@ pub fn main() -> ExitCode {
             tolerance,
         } => analyze::run(&model, json, solver.with_tolerance(tolerance)),
         Command::Example { example } => example::run(example),
-        Command::PaperTables { mesh } => paper_tables::run(mesh),
+        Command::PaperTables {
+            mesh,
+            flexible_only,
+        } => paper_tables::run(mesh, flexible_only),
         Command::Fmu(args) => fmu::run(&args),
+        Command::Model { command } => model::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -790,6 +790,9 @@ fn status_of(error: &DynamicsError) -> Status {
         | E::ReferenceDensity { .. }
         | E::AddedMass(_)
         | E::WetAnalysis(_)
+        | E::Hydrostatics(_)
+        | E::HydrostaticStiffnessShape { .. }
+        | E::NonFiniteHydrostaticStiffness
         | E::StepMap { .. } => Status::Error,
         // Parameters, inputs and times the master set.
         E::Density { .. }

@@ -203,4 +203,76 @@ pub enum Invalid {
         node: usize,
         displacement: [f64; 3],
     },
+    #[error("mass_properties: mass {mass} kg is not a positive number")]
+    Mass { mass: f64 },
+    #[error("mass_properties: centre_of_gravity {position:?} is not finite")]
+    CentreOfGravity { position: [f64; 3] },
+    /// `row` and `column` are 1-based.
+    #[error("mass_properties: inertia entry ({row}, {column}) = {value} is not finite")]
+    InertiaNotFinite {
+        row: usize,
+        column: usize,
+        value: f64,
+    },
+    /// `row` and `column` are 1-based, as in the message.
+    #[error(
+        "mass_properties: inertia is not symmetric: entry ({row}, {column}) is {value} but \
+         ({column}, {row}) is {transposed}"
+    )]
+    InertiaNotSymmetric {
+        row: usize,
+        column: usize,
+        value: f64,
+        transposed: f64,
+    },
+    #[error(
+        "mass_properties: the inertia tensor is not positive definite (principal moments \
+         {moments:?} kg·m²)"
+    )]
+    InertiaNotPositive { moments: [f64; 3] },
+    #[error(
+        "mass_properties: no body has this inertia tensor: its principal moment {moment} kg·m² \
+         exceeds the sum {others} kg·m² of the other two"
+    )]
+    InertiaTriangle { moment: f64, others: f64 },
+    #[error(
+        "hydrostatics: true needs the mass_properties (mass, centre of gravity, inertia) of the \
+         floating body"
+    )]
+    HydrostaticsWithoutMassProperties,
+    #[error("hydrostatics: true needs a free surface (free_surface_z is null)")]
+    HydrostaticsWithoutFreeSurface,
+    #[error(
+        "hydrostatics: the given matrix must be {modes}×{modes} (one row and column per mode), \
+         it has {} rows of {rows:?} entries",
+        .rows.len()
+    )]
+    HydrostaticsShape { modes: usize, rows: Vec<usize> },
+    /// `row` and `column` are 1-based.
+    #[error("hydrostatics: entry ({row}, {column}) = {value} is not finite")]
+    HydrostaticsNotFinite {
+        row: usize,
+        column: usize,
+        value: f64,
+    },
+    #[error(
+        "hydrostatics: the given matrix is not symmetric: entry ({row}, {column}) is {value} but \
+         ({column}, {row}) is {transposed}"
+    )]
+    HydrostaticsNotSymmetric {
+        row: usize,
+        column: usize,
+        value: f64,
+        transposed: f64,
+    },
+    #[error(
+        "the model has no mass_properties (mass, centre_of_gravity, inertia) to build the \
+         rigid-body modes from"
+    )]
+    NoMassProperties,
+    #[error(
+        "the model has a given hydrostatics matrix, which does not cover the rigid-body modes: \
+         give it for all modes after adding them, or use hydrostatics: true"
+    )]
+    GivenHydrostaticsForNewModes,
 }

@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use super::{Model, error::Invalid, mesh::Mesh};
+use super::{Hydrostatics, Model, error::Invalid, mesh::Mesh};
 use crate::bilinear;
 use crate::geometry::{angle_degrees, cross, distance, dot, norm, sub};
 
@@ -29,7 +29,58 @@ pub(super) fn validate(model: &Model) -> Result<(), Invalid> {
     }
     check_edges(&model.mesh, model.fluid.free_surface_z)?;
     check_normals_point_into_fluid(&model.mesh, model.fluid.free_surface_z)?;
-    check_modes(model)
+    check_modes(model)?;
+    check_rigid_body(model)
+}
+
+/// `mass_properties` must describe a body; `hydrostatics: true` needs them and a free surface;
+/// a given restoring matrix is M×M, finite and symmetric.
+fn check_rigid_body(model: &Model) -> Result<(), Invalid> {
+    if let Some(mass_properties) = &model.mass_properties {
+        mass_properties.check()?;
+    }
+    match &model.hydrostatics {
+        Hydrostatics::None => Ok(()),
+        Hydrostatics::FromSurface => {
+            if model.mass_properties.is_none() {
+                return Err(Invalid::HydrostaticsWithoutMassProperties);
+            }
+            if model.fluid.free_surface_z.is_none() {
+                return Err(Invalid::HydrostaticsWithoutFreeSurface);
+            }
+            Ok(())
+        }
+        Hydrostatics::Given(matrix) => {
+            let m = model.modes.len();
+            if matrix.len() != m || matrix.iter().any(|row| row.len() != m) {
+                return Err(Invalid::HydrostaticsShape {
+                    modes: m,
+                    rows: matrix.iter().map(Vec::len).collect(),
+                });
+            }
+            let scale = matrix.iter().flatten().fold(0.0_f64, |a, v| a.max(v.abs()));
+            for (r, row) in matrix.iter().enumerate() {
+                for (c, &value) in row.iter().enumerate() {
+                    if !value.is_finite() {
+                        return Err(Invalid::HydrostaticsNotFinite {
+                            row: r + 1,
+                            column: c + 1,
+                            value,
+                        });
+                    }
+                    if (value - matrix[c][r]).abs() > 1e-12 * scale {
+                        return Err(Invalid::HydrostaticsNotSymmetric {
+                            row: r + 1,
+                            column: c + 1,
+                            value,
+                            transposed: matrix[c][r],
+                        });
+                    }
+                }
+            }
+            Ok(())
+        }
+    }
 }
 
 fn check_fluid(model: &Model) -> Result<(), Invalid> {
