@@ -388,7 +388,48 @@ impl State {
             force,
             force_rate,
         };
+        state.check(m)?;
         Ok((state, reader.bytes))
+    }
+}
+
+impl State {
+    /// Checks that the state could have been taken from a simulator of `m` modes: parameters
+    /// in range and every number finite (a state read from bytes may have been tampered with).
+    fn check(&self, m: usize) -> Result<(), DynamicsError> {
+        self.parameters.check(m)?;
+        if !self.time.is_finite() {
+            return Err(DynamicsError(format!(
+                "the state's time {} s is not finite",
+                self.time
+            )));
+        }
+        let mut vectors = vec![("f", &self.force), ("df/dt", &self.force_rate)];
+        if let Some((q, qdot)) = &self.motion {
+            vectors.extend([("q", q), ("q̇", qdot)]);
+        }
+        for (name, values) in vectors {
+            if values.len() != m {
+                return Err(DynamicsError(format!(
+                    "the state's {name} has {} values for {m} modes",
+                    values.len()
+                )));
+            }
+            check_finite(&format!("the state's {name}"), values)?;
+        }
+        Ok(())
+    }
+}
+
+/// Fails naming the first non-finite element of `values` (numbered from 1).
+fn check_finite(name: &str, values: &[f64]) -> Result<(), DynamicsError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(DynamicsError(format!(
+            "{name}[{}] = {} is not finite",
+            i + 1,
+            values[i]
+        ))),
     }
 }
 
@@ -469,6 +510,8 @@ impl Simulator {
         let qdot = (&wet.projection * DVector::from_column_slice(&parameters.pdot_start))
             .as_slice()
             .to_vec();
+        check_finite("the wet coordinates q = Φᵀ(a+A) p_start", &q)?;
+        check_finite("the wet rates q̇ = Φᵀ(a+A) ṗ_start", &qdot)?;
         Ok(Simulator {
             structure,
             parameters,
@@ -606,6 +649,10 @@ impl Simulator {
         }
         let slot = self.propagators_for(h)?;
         let propagators = &self.propagators[slot].1;
+        // The step is computed aside and taken only if everything it leads to is finite: a
+        // step that overflows fails and leaves the simulation where it was.
+        let mut q = self.q.clone();
+        let mut qdot = self.qdot.clone();
         for (j, prop) in propagators.iter().enumerate() {
             let x = [
                 self.q[j],
@@ -614,22 +661,44 @@ impl Simulator {
                 self.modal_force_rate[j],
             ];
             let [r0, r1] = &prop.rows;
-            self.q[j] = r0[0] * x[0] + r0[1] * x[1] + r0[2] * x[2] + r0[3] * x[3];
-            self.qdot[j] = r1[0] * x[0] + r1[1] * x[1] + r1[2] * x[2] + r1[3] * x[3];
+            q[j] = r0[0] * x[0] + r0[1] * x[1] + r0[2] * x[2] + r0[3] * x[3];
+            qdot[j] = r1[0] * x[0] + r1[1] * x[1] + r1[2] * x[2] + r1[3] * x[3];
         }
-        if self.force_rate.iter().any(|&r| r != 0.0) {
-            for (f, r) in self.force.iter_mut().zip(&self.force_rate) {
+        let overflow = |what: &str, e: DynamicsError| {
+            DynamicsError(format!(
+                "the step from t = {} s by {h} s leaves the range of floating-point numbers \
+                 ({what}: {e}); the state is unchanged",
+                self.time
+            ))
+        };
+        check_finite("q", &q).map_err(|e| overflow("wet coordinates", e))?;
+        check_finite("q̇", &qdot).map_err(|e| overflow("wet rates", e))?;
+        let ramped = self.force_rate.iter().any(|&r| r != 0.0);
+        let mut force = self.force.clone();
+        let mut modal_force = self.modal_force.clone();
+        if ramped {
+            for (f, r) in force.iter_mut().zip(&self.force_rate) {
                 *f += r * h;
             }
             // Projected afresh rather than advanced, so that the modal force is a function of
             // the state alone and a restored state continues bit for bit.
-            Self::project(
-                &self.wet.shapes_transposed,
-                &self.force,
-                &mut self.modal_force,
-            );
+            Self::project(&self.wet.shapes_transposed, &force, &mut modal_force);
+            check_finite("f", &force).map_err(|e| overflow("forces at the step's end", e))?;
+            check_finite("Φᵀf", &modal_force)
+                .map_err(|e| overflow("forces at the step's end", e))?;
         }
-        self.time += h;
+        let time = self.time + h;
+        if !time.is_finite() {
+            return Err(DynamicsError(format!(
+                "the step from t = {} s by {h} s ends at a non-finite time",
+                self.time
+            )));
+        }
+        self.q = q;
+        self.qdot = qdot;
+        self.force = force;
+        self.modal_force = modal_force;
+        self.time = time;
         Ok(())
     }
 
@@ -725,6 +794,8 @@ impl Simulator {
             self.parameters = state.parameters.clone();
             self.propagators.clear();
         }
+        check_finite("q", q)?;
+        check_finite("q̇", qdot)?;
         self.set_time(state.time)?;
         self.set_force(&state.force)?;
         self.set_force_rate(&state.force_rate)?;

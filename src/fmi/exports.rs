@@ -250,11 +250,16 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _tolerance_defined: c_int,
     _tolerance: f64,
     start_time: f64,
-    _stop_time_defined: c_int,
-    _stop_time: f64,
+    stop_time_defined: c_int,
+    stop_time: f64,
 ) -> Status {
+    let stop_time = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
     // SAFETY: forwarded contract.
-    unsafe { with_instance(c, "fmi2SetupExperiment", |i| i.setup_experiment(start_time)) }
+    unsafe {
+        with_instance(c, "fmi2SetupExperiment", |i| {
+            i.setup_experiment(start_time, stop_time)
+        })
+    }
 }
 
 /// # Safety

@@ -2,7 +2,7 @@
 //! simulator behind them. Safe Rust; the C boundary is in `exports`.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, mpsc};
+use std::sync::{Arc, LazyLock, Mutex, PoisonError, TryLockError, mpsc};
 use std::time::Instant;
 
 use crate::bem::{self, Progress};
@@ -46,9 +46,33 @@ impl Phase {
     }
 }
 
+/// The added mass of one geometry, once computed. The instance that finds the slot empty computes
+/// it while holding the slot's lock; instances of the same FMU that arrive meanwhile wait for
+/// its result instead of running the BEM again.
+type Slot = Arc<Mutex<Option<Arc<Structure>>>>;
+
 /// Added mass per geometry, shared by every instance of the same FMU in the process (keyed by
 /// guid, which is a digest of the model file): a second instance or an fmi2Reset costs no BEM.
-static STRUCTURES: Mutex<Option<HashMap<String, Arc<Structure>>>> = Mutex::new(None);
+static STRUCTURES: LazyLock<Mutex<HashMap<String, Slot>>> =
+    LazyLock::new(|| Mutex::new(HashMap::new()));
+
+/// The environment variable that sets the number of BEM threads inside the master's process.
+pub const THREADS_VARIABLE: &str = "WETMODES_THREADS";
+
+/// The size of the FMU's own BEM thread pool: `setting` (the value of [`THREADS_VARIABLE`]) if
+/// given, else the cores available to the process. The BEM never runs on the master's global
+/// rayon pool, so its parallelism is bounded and the master's own pool is left alone.
+pub fn bem_threads(setting: Option<&str>) -> Result<usize, String> {
+    match setting {
+        None => Ok(std::thread::available_parallelism().map_or(1, usize::from)),
+        Some(text) => text
+            .trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|&n| n > 0)
+            .ok_or_else(|| format!("{THREADS_VARIABLE}={text} is not a positive whole number")),
+    }
+}
 
 /// The highest output derivative order fmi2GetRealOutputDerivatives answers
 /// (modelDescription's maxOutputDerivativeOrder).
@@ -69,6 +93,8 @@ pub struct Instance {
     defaults: Parameters,
     parameters: Parameters,
     start_time: f64,
+    /// fmi2SetupExperiment's stopTime, if defined: a step ending after it is an error (§2.1.6).
+    stop_time: Option<f64>,
     force: Vec<f64>,
     force_rate: Vec<f64>,
     /// The simulator does not have `force`/`force_rate` yet.
@@ -100,6 +126,7 @@ impl Instance {
             parameters: defaults.clone(),
             defaults,
             start_time: 0.0,
+            stop_time: None,
             force: vec![0.0; m],
             force_rate: vec![0.0; m],
             inputs_changed: false,
@@ -167,7 +194,7 @@ impl Instance {
         }
     }
 
-    pub fn setup_experiment(&mut self, start_time: f64) -> Status {
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
         if let Err(s) = self.require("fmi2SetupExperiment", &[Phase::Instantiated]) {
             return s;
         }
@@ -176,7 +203,16 @@ impl Instance {
                 "fmi2SetupExperiment: startTime {start_time} is not finite"
             ));
         }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return self.error(&format!(
+                "fmi2SetupExperiment: stopTime {stop} s is not a finite time after startTime \
+                 {start_time} s"
+            ));
+        }
         self.start_time = start_time;
+        self.stop_time = stop_time;
         Status::Ok
     }
 
@@ -233,6 +269,7 @@ impl Instance {
         self.phase = Phase::Instantiated;
         self.parameters = self.defaults.clone();
         self.start_time = 0.0;
+        self.stop_time = None;
         self.force = vec![0.0; m];
         self.force_rate = vec![0.0; m];
         self.inputs_changed = false;
@@ -259,23 +296,41 @@ impl Instance {
         if let Some(s) = &self.structure {
             return Ok(s.clone());
         }
-        let guid = self.bundled.guid.clone();
-        let cached = STRUCTURES
+        let slot = STRUCTURES
             .lock()
-            .map_err(|_| "the added-mass cache is poisoned".to_string())?
-            .get_or_insert_with(HashMap::new)
-            .get(&guid)
-            .cloned();
-        if let Some(s) = cached {
+            .unwrap_or_else(PoisonError::into_inner)
+            .entry(self.bundled.guid.clone())
+            .or_default()
+            .clone();
+        // A panic while the lock was held (a master's logger, say) cannot leave a half-written
+        // slot: it holds a finished structure or nothing.
+        let mut cached = match slot.try_lock() {
+            Ok(guard) => guard,
+            Err(TryLockError::Poisoned(e)) => e.into_inner(),
+            Err(TryLockError::WouldBlock) => {
+                self.progress(
+                    "waiting for another instance of this FMU computing the generalized added mass",
+                );
+                slot.lock().unwrap_or_else(PoisonError::into_inner)
+            }
+        };
+        if let Some(s) = cached.as_ref() {
             self.progress("generalized added mass taken from this process's cache");
-            return Ok(s);
+            return Ok(s.clone());
         }
+        let threads = bem_threads(std::env::var(THREADS_VARIABLE).ok().as_deref())?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("wetmodes-bem-{i}"))
+            .build()
+            .map_err(|e| format!("cannot start the BEM's {threads} threads: {e}"))?;
         let model = &self.bundled.model;
         // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
         // the one the analysis reports.
         let defaults = bem::Options::default();
         self.progress(&format!(
-            "computing the generalized added mass of {} modes on {} panels ({:?})",
+            "computing the generalized added mass of {} modes on {} panels ({:?}, {threads} \
+             threads; set {THREADS_VARIABLE} to change)",
             model.mode_count(),
             model.mesh.panels.len(),
             defaults.solver
@@ -293,7 +348,8 @@ impl Instance {
             ..defaults
         };
         let result = std::thread::scope(|scope| {
-            let worker = scope.spawn(move || Structure::from_model(model, &options));
+            let worker =
+                scope.spawn(move || pool.install(|| Structure::from_model(model, &options)));
             for text in receiver {
                 self.progress(&text);
             }
@@ -308,11 +364,7 @@ impl Instance {
             "generalized added mass computed in {:.3} s",
             started.elapsed().as_secs_f64()
         ));
-        if let Ok(mut cache) = STRUCTURES.lock() {
-            cache
-                .get_or_insert_with(HashMap::new)
-                .insert(guid, structure.clone());
-        }
+        *cached = Some(structure.clone());
         Ok(structure)
     }
 
@@ -359,6 +411,15 @@ impl Instance {
             self.inputs_changed = false;
         }
         Ok(())
+    }
+
+    /// fmi2Error for a result that is not a finite number: no non-finite value leaves the FMU
+    /// with fmi2OK.
+    fn non_finite(&self, call: &str, name: &str, value: f64) -> Status {
+        self.error(&format!(
+            "{call}: {name} = {value} is not a finite number (the motion has left the range of \
+             floating-point numbers; restore an FMU state or reset)"
+        ))
     }
 
     fn variable(&self, call: &str, vr: u32) -> Result<Variable, Status> {
@@ -416,6 +477,9 @@ impl Instance {
                     ));
                 }
             };
+            if !value.is_finite() {
+                return self.non_finite("fmi2GetReal", &variable.name(), *value);
+            }
         }
         Status::Ok
     }
@@ -429,6 +493,9 @@ impl Instance {
         // Inputs: §4.2.4 allows them in initialization mode and stepComplete; setting them in
         // Instantiated is a harmless deviation some checkers make, accepted.
         let inputs_settable = parameters_settable || self.phase == Phase::StepComplete;
+        // All or nothing: every element is checked before any is applied, so a call answered
+        // with fmi2Error leaves the instance as it was.
+        let mut accepted = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let variable = match self.variable("fmi2SetReal", vr) {
                 Ok(v) => v,
@@ -468,10 +535,6 @@ impl Instance {
                 _ => {}
             }
             match variable {
-                Variable::Force(i) => {
-                    self.force[i] = value;
-                    self.inputs_changed = true;
-                }
                 Variable::Rho if value <= 0.0 => {
                     return self
                         .error(&format!("fmi2SetReal: rho = {value} kg/m3 is not positive"));
@@ -481,6 +544,15 @@ impl Instance {
                         "fmi2SetReal: zeta[{}] = {value} is outside 0..={MAX_ZETA:e}",
                         j + 1
                     ));
+                }
+                _ => accepted.push((variable, value)),
+            }
+        }
+        for (variable, value) in accepted {
+            match variable {
+                Variable::Force(i) => {
+                    self.force[i] = value;
+                    self.inputs_changed = true;
                 }
                 Variable::Rho => self.set_parameter(|p| p.rho = value),
                 Variable::Zeta(j) => self.set_parameter(|p| p.zeta[j] = value),
@@ -514,6 +586,7 @@ impl Instance {
         ) {
             return s;
         }
+        let mut accepted = Vec::with_capacity(vrs.len());
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             let variable = match self.variable(CALL, vr) {
                 Ok(v) => v,
@@ -535,6 +608,9 @@ impl Instance {
                     variable.name()
                 ));
             }
+            accepted.push((i, value));
+        }
+        for (i, value) in accepted {
             self.force_rate[i] = value;
             self.inputs_changed = true;
         }
@@ -590,6 +666,9 @@ impl Instance {
                 unreachable!("outputs only, checked above");
             };
             *value = sim.p_derivative(base + k)[i];
+            if !value.is_finite() {
+                return self.non_finite(CALL, &format!("d^{k}/dt^{k} {}", variable.name()), *value);
+            }
         }
         Status::Ok
     }
@@ -607,6 +686,16 @@ impl Instance {
             return self.error(&format!(
                 "fmi2DoStep: currentCommunicationPoint {communication_point} is not finite"
             ));
+        }
+        if let Some(stop) = self.stop_time {
+            let end = communication_point + step_size;
+            // The same float-noise allowance as for the communication point below.
+            if end - stop > 1e-9 * (stop.abs() + step_size) {
+                return self.error(&format!(
+                    "fmi2DoStep: the step from {communication_point} s by {step_size} s ends \
+                     after stopTime {stop} s (FMI 2.0 §2.1.6)"
+                ));
+            }
         }
         if let Err(s) = self.refresh() {
             return s;
@@ -709,6 +798,15 @@ impl Instance {
                 }
             }
         }
+        // Before the first step the state's time is the start time: a simulation rebuilt after
+        // a parameter change (legal in initialization mode) starts from it, not from the time
+        // this instance was set up with (FMI 2.0 §2.1.8: the state is the whole state).
+        if matches!(
+            snapshot.phase,
+            Phase::Instantiated | Phase::InitializationMode
+        ) {
+            self.start_time = state.time;
+        }
         self.parameters = state.parameters.clone();
         self.force.clone_from(&state.force);
         self.force_rate.clone_from(&state.force_rate);
@@ -749,5 +847,21 @@ impl Instance {
             )));
         }
         Ok(Snapshot { phase, state })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bem_threads_from_the_setting_or_the_cores() {
+        assert_eq!(bem_threads(Some("3")), Ok(3));
+        assert_eq!(bem_threads(Some(" 1 ")), Ok(1));
+        assert!(bem_threads(None).unwrap() >= 1);
+        for bad in ["0", "-2", "many", ""] {
+            let e = bem_threads(Some(bad)).unwrap_err();
+            assert!(e.contains(THREADS_VARIABLE) && e.contains(bad), "{e}");
+        }
     }
 }
