@@ -9,6 +9,16 @@ use wetmodes::bem::{self, Solver};
 use wetmodes::model::Model;
 use wetmodes::wet;
 
+/// True if `value` holds a JSON null anywhere.
+fn holds_null(value: &serde_json::Value) -> bool {
+    match value {
+        serde_json::Value::Null => true,
+        serde_json::Value::Array(a) => a.iter().any(holds_null),
+        serde_json::Value::Object(o) => o.values().any(holds_null),
+        _ => false,
+    }
+}
+
 /// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model.
 pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String> {
     let start = Instant::now();
@@ -53,6 +63,13 @@ pub fn analyze(path: &Path, as_json: bool, solver: Solver) -> Result<(), String>
                 "total": total_s,
             },
         });
+        // serde_json writes NaN and ±inf as null; no field of the report is null on purpose.
+        if holds_null(&report) {
+            return Err(format!(
+                "{}: the analysis gave a non-finite number; no report is printed",
+                path.display()
+            ));
+        }
         println!("{report}");
         return Ok(());
     }

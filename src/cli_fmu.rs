@@ -12,7 +12,7 @@ pub struct FmuArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// The modelIdentifier (a C identifier; names binaries/linux64/ID.so). Default: the name of
-    /// the output file without .fmu.
+    /// the output file without .fmu, with every character a C identifier cannot hold made `_`.
     #[arg(long)]
     model_identifier: Option<String>,
     /// The FMU's shared library. Default: libwetmodes.so next to this executable.
@@ -23,17 +23,24 @@ pub struct FmuArgs {
 pub fn fmu(args: &FmuArgs) -> Result<(), String> {
     let identifier = match &args.model_identifier {
         Some(id) => id.clone(),
-        None => args
-            .output
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .map(str::to_string)
-            .ok_or_else(|| {
-                format!(
-                    "{}: no file name to take the model identifier from",
-                    args.output.display()
-                )
-            })?,
+        None => {
+            let stem = args
+                .output
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .ok_or_else(|| {
+                    format!(
+                        "{}: no file name to take the model identifier from",
+                        args.output.display()
+                    )
+                })?;
+            let id = packaging::model_identifier_from(&stem);
+            eprintln!(
+                "wetmodes: model identifier {id} (from the file name {stem}; choose another \
+                 with --model-identifier)"
+            );
+            id
+        }
     };
     let library = match &args.library {
         Some(path) => path.clone(),

@@ -280,10 +280,20 @@ pub fn generalized_added_mass(model: &Model, options: &Options) -> Result<AddedM
     let w = DMatrix::from_row_slice(mesh.nodes.len(), m, &moments);
     let raw = -model.fluid.density * w.transpose() * &potentials;
     timings.assembly_s += start.elapsed().as_secs_f64();
+    if let Some(v) = raw.iter().find(|v| !v.is_finite()) {
+        return Err(BemError(format!(
+            "model \"{}\": the added mass overflows the range of floating-point numbers (an \
+             entry is {v})",
+            model.name
+        )));
+    }
     let symmetric = 0.5 * (&raw + raw.transpose());
-    let norm = raw.norm();
-    let asymmetry = if norm > 0.0 {
-        (&raw - raw.transpose()).norm() / norm
+    // ‖A − Aᵀ‖/‖A‖ of A scaled by its largest entry: the same ratio, with no square that could
+    // overflow or underflow.
+    let largest = raw.amax();
+    let asymmetry = if largest > 0.0 {
+        let scaled = &raw / largest;
+        (&scaled - scaled.transpose()).norm() / scaled.norm()
     } else {
         0.0
     };

@@ -19,8 +19,18 @@ pub(super) fn validate(model: &Model) -> Result<(), String> {
     if model.name.trim().is_empty() {
         return Err("the model name is empty".to_string());
     }
+    check_text("the model name", &model.name, false)?;
+    check_text("the model description", &model.description, true)?;
+    for (index, mode) in model.modes.iter().enumerate() {
+        check_text(
+            &format!("the name of mode {}", index + 1),
+            &mode.name,
+            false,
+        )?;
+    }
     check_fluid(model)?;
     check_mesh_indices(&model.mesh)?;
+    check_mesh_extent(&model.mesh)?;
     check_coincident_nodes(&model.mesh)?;
     check_panel_geometry(&model.mesh)?;
     if let Some(z) = model.fluid.free_surface_z {
@@ -28,7 +38,101 @@ pub(super) fn validate(model: &Model) -> Result<(), String> {
     }
     check_edges(&model.mesh, model.fluid.free_surface_z)?;
     check_normals_point_into_fluid(&model.mesh, model.fluid.free_surface_z)?;
-    check_modes(model)
+    check_modes(model)?;
+    check_mode_magnitudes(model)
+}
+
+/// Names and descriptions end up in modelDescription.xml and in reports: a character XML 1.0
+/// cannot hold (§2.2: controls other than tab, line feed and carriage return, and U+FFFE,
+/// U+FFFF) is refused, and a name holds no control character at all.
+fn check_text(what: &str, text: &str, multiline: bool) -> Result<(), String> {
+    let bad = text.chars().find(|&c| {
+        let whitespace = matches!(c, '\t' | '\n' | '\r');
+        (c.is_control() && !(multiline && whitespace)) || matches!(c, '\u{fffe}' | '\u{ffff}')
+    });
+    match bad {
+        None => Ok(()),
+        Some(c) => Err(format!(
+            "{what} {text:?} holds the character U+{:04X}, which {} cannot carry",
+            u32::from(c),
+            if multiline { "an XML file" } else { "a name" }
+        )),
+    }
+}
+
+/// The range of lengths (the mesh's extent, in m) the BEM is trusted with: its kernels and
+/// quadrature form up to third powers of lengths and of their inverses.
+const LENGTH_RANGE: (f64, f64) = (1e-50, 1e50);
+
+/// The range of the per-mode magnitudes a_r, c_r and of the added-mass scale ρ L³ U² (L the
+/// mesh's extent, U the largest displacement of a mode): the wet analysis multiplies two of
+/// them, which then stay normal floating-point numbers.
+const MAGNITUDE_RANGE: (f64, f64) = (1e-150, 1e150);
+
+/// Refuses meshes whose lengths floating point cannot carry through the BEM (issue 8: a mesh
+/// scaled by 1e100 gave NaN results).
+fn check_mesh_extent(mesh: &Mesh) -> Result<(), String> {
+    let extent = mesh
+        .nodes
+        .iter()
+        .flat_map(|n| n.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let (lo, hi) = LENGTH_RANGE;
+    if extent > hi {
+        return Err(format!(
+            "the mesh reaches {extent:e} m from the origin: lengths above {hi:e} m cannot be \
+             computed with (wrong units?)"
+        ));
+    }
+    let diagonal = mesh.bounding_box_diagonal();
+    if diagonal < lo {
+        return Err(format!(
+            "the mesh is {diagonal:e} m across: lengths below {lo:e} m cannot be computed with \
+             (wrong units?)"
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses modes whose numbers floating point cannot carry through the analysis (issue 8: a
+/// density of 1e300 or a generalized mass of 5e-324 gave NaN results).
+fn check_mode_magnitudes(model: &Model) -> Result<(), String> {
+    let diagonal = model.mesh.bounding_box_diagonal();
+    let (lo, hi) = MAGNITUDE_RANGE;
+    let in_range = |v: f64| v == 0.0 || (lo..=hi).contains(&v.abs());
+    let scale = model.fluid.density * diagonal.powi(3);
+    for (index, mode) in model.modes.iter().enumerate() {
+        let label = format!("mode {} (\"{}\")", index + 1, mode.name);
+        let a = mode.generalized_mass;
+        if !in_range(a) {
+            return Err(format!(
+                "{label} has generalized mass {a:e} kg·m², outside the {lo:e}..{hi:e} that the \
+                 wet analysis can compute with (wrong units?)"
+            ));
+        }
+        let c = mode.generalized_stiffness();
+        if !in_range(c) {
+            return Err(format!(
+                "{label} has generalized stiffness (2π f)² a = {c:e} N·m, outside the \
+                 {lo:e}..{hi:e} that the wet analysis can compute with"
+            ));
+        }
+        let u = mode
+            .shape
+            .iter()
+            .flat_map(|d| d.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let added = scale * u * u;
+        if !in_range(added) {
+            return Err(format!(
+                "{label}: its added mass is of the order ρ L³ U² = {added:e} kg·m² (density \
+                 {:e} kg/m³, mesh extent L = {diagonal:e} m, largest displacement U = {u:e}), \
+                 outside the {lo:e}..{hi:e} that the BEM can compute with",
+                model.fluid.density
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn check_fluid(model: &Model) -> Result<(), String> {

@@ -53,6 +53,20 @@ pub fn check_model_identifier(id: &str) -> Result<(), PackagingError> {
     }
 }
 
+/// A modelIdentifier made from a file name: every character that cannot be in a C identifier
+/// becomes `_`, and a leading digit (or an empty name) gets a `_` in front: `my-ship` gives
+/// `my_ship`, `2nd hull` gives `_2nd_hull`.
+pub fn model_identifier_from(name: &str) -> String {
+    let mut id: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !id.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        id.insert(0, '_');
+    }
+    id
+}
+
 /// The generated modelDescription.xml of `model`, read from the file bytes `model_bytes`.
 pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &str) -> String {
     let layout = Layout::new(model.mode_count());
