@@ -12,6 +12,8 @@ if [[ ${1:-} == --update-model-description ]]; then
 fi
 
 cargo build --release --lib --bin wetmodes
+# The FMU's library for distribution: old glibc baseline, stripped (plain build as fallback).
+bash build/fmu-library.sh
 wetmodes=target/release/wetmodes
 out=${OUT:-out}
 mkdir -p "$out"
@@ -19,7 +21,7 @@ for condition in full-load ballast; do
     id=container_ship_${condition//-/_}
     "$wetmodes" example container-ship --condition "$condition" --mesh paper -o "$out/$id.json"
     "$wetmodes" fmu "$out/$id.json" -o "$out/$id.fmu" --model-identifier "$id" \
-        --library target/release/libwetmodes.so
+        --library target/release/fmu/libwetmodes.so
     if $update; then
         unzip -p "$out/$id.fmu" modelDescription.xml > "modelDescription/$id.xml"
     fi

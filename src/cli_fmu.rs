@@ -15,7 +15,8 @@ pub struct FmuArgs {
     /// the output file without .fmu, with every character a C identifier cannot hold made `_`.
     #[arg(long)]
     model_identifier: Option<String>,
-    /// The FMU's shared library. Default: libwetmodes.so next to this executable.
+    /// The FMU's shared library. Default: fmu/libwetmodes.so next to this executable (made by
+    /// build/fmu-library.sh: old glibc baseline, stripped), else libwetmodes.so next to it.
     #[arg(long)]
     library: Option<PathBuf>,
 }
@@ -44,7 +45,11 @@ pub fn fmu(args: &FmuArgs) -> Result<(), String> {
     };
     let library = match &args.library {
         Some(path) => path.clone(),
-        None => packaging::default_library().map_err(|e| e.to_string())?,
+        None => {
+            let (path, why) = packaging::default_library().map_err(|e| e.to_string())?;
+            eprintln!("wetmodes: FMU library {}: {why}", path.display());
+            path
+        }
     };
     packaging::write_fmu(&args.model, &args.output, &identifier, &library)
         .map_err(|e| e.to_string())?;

@@ -245,14 +245,37 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     xml
 }
 
-/// The shared library next to the running executable (where cargo puts both).
-pub fn default_library() -> Result<PathBuf, PackagingError> {
+/// The FMU library `wetmodes fmu` takes by default: the distribution build of
+/// build/fmu-library.sh (`fmu/libwetmodes.so` beside the executable: linked against an old glibc
+/// baseline, stripped) unless the plain cargo build beside the executable is newer, which is then
+/// taken (a stale distribution build must not go into an FMU unnoticed); the second value says
+/// why the one returned was chosen.
+pub fn default_library() -> Result<(PathBuf, String), PackagingError> {
     let exe = std::env::current_exe()
         .map_err(|e| PackagingError(format!("cannot locate the running executable: {e}")))?;
     let dir = exe
         .parent()
         .ok_or_else(|| PackagingError(format!("{} has no parent folder", exe.display())))?;
-    Ok(dir.join(LIBRARY_FILE))
+    let plain = dir.join(LIBRARY_FILE);
+    let distribution = dir.join("fmu").join(LIBRARY_FILE);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    Ok(match (modified(&distribution), modified(&plain)) {
+        (Some(d), Some(p)) if p > d => (
+            plain,
+            format!(
+                "the plain build, newer than {} (run build/fmu-library.sh for the \
+                 distribution build)",
+                distribution.display()
+            ),
+        ),
+        (Some(_), _) => (distribution, "the distribution build".to_string()),
+        (None, _) => (
+            plain,
+            "the plain build (build/fmu-library.sh makes the distribution build, which loads \
+             on older Linux)"
+                .to_string(),
+        ),
+    })
 }
 
 /// Writes the FMU archive `output` for the model file `model_path` (its bytes are bundled

@@ -79,7 +79,9 @@ def fmu_path(tmp_path_factory):
     model.write_text(json.dumps(barge_model()))
     fmu = folder / "barge.fmu"
     subprocess.run(
-        [str(TARGET / "wetmodes"), "fmu", str(model), "-o", str(fmu), "--library", str(TARGET / "libwetmodes.so")],
+        # The default library: the distribution build of build/fmu-library.sh (old glibc,
+        # stripped) that build/test.sh makes, else the plain release build.
+        [str(TARGET / "wetmodes"), "fmu", str(model), "-o", str(fmu)],
         check=True,
     )
     return str(fmu)
