@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use wetmodes::example::bodies::floating_hemisphere_model;
-use wetmodes::model::Model;
+use wetmodes::model::{Invalid, Model, ModelErrorKind};
 use wetmodes::packaging::model_description;
 
 fn hemisphere() -> Model {
@@ -33,20 +33,36 @@ fn wetmodes(args: &[&std::ffi::OsStr]) -> Output {
 fn names_with_characters_xml_cannot_hold_are_refused() {
     for bad in ['\u{0}', '\u{1}', '\u{1b}', '\u{7f}', '\u{fffe}', '\u{ffff}'] {
         let text = format!("hull{bad}x");
+        let code = u32::from(bad);
         let mut m = hemisphere();
         m.name = text.clone();
-        let e = m.validate("t").unwrap_err().message;
-        assert!(e.contains("model name"), "{bad:?}: {e}");
+        let e = m.validate("t").unwrap_err();
+        assert!(
+            matches!(&e.kind, ModelErrorKind::Invalid(Invalid::NameCharacter { item, code: c, .. })
+                if item == "the model name" && *c == code),
+            "{bad:?}: {e}"
+        );
 
         let mut m = hemisphere();
         m.modes[1].name = text.clone();
-        let e = m.validate("t").unwrap_err().message;
-        assert!(e.contains("mode 2"), "{bad:?}: {e}");
+        let e = m.validate("t").unwrap_err();
+        assert!(
+            matches!(&e.kind, ModelErrorKind::Invalid(Invalid::NameCharacter { item, .. })
+                if item == "the name of mode 2"),
+            "{bad:?}: {e}"
+        );
 
         let mut m = hemisphere();
         m.description = text.clone();
-        let e = m.validate("t").unwrap_err().message;
-        assert!(e.contains("description"), "{bad:?}: {e}");
+        let e = m.validate("t").unwrap_err();
+        assert!(
+            matches!(
+                &e.kind,
+                ModelErrorKind::Invalid(Invalid::TextCharacter { .. })
+            ),
+            "{bad:?}: {e}"
+        );
+        assert!(e.to_string().contains(&format!("U+{code:04X}")), "{e}");
         // The same through the JSON reader.
         let e = Model::from_json(&m.to_json(), "file.json").unwrap_err();
         assert!(e.to_string().starts_with("file.json: "), "{e}");
@@ -84,7 +100,9 @@ fn model_description_escapes_markup_and_white_space() {
             quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e) => {
                 for a in e.attributes() {
                     let a = a.unwrap();
-                    let value = a.normalized_value(quick_xml::XmlVersion::V1_0).unwrap();
+                    let value = a
+                        .normalized_value(quick_xml::XmlVersion::Explicit1_0)
+                        .unwrap();
                     let (element, key) = (
                         e.name().into_inner().to_string(),
                         a.key.into_inner().to_string(),

@@ -6,7 +6,7 @@ use std::sync::{Arc, LazyLock, Mutex, PoisonError, TryLockError, mpsc};
 use std::time::Instant;
 
 use crate::bem::{self, Progress};
-use crate::dynamics::{MAX_ZETA, Parameters, Simulator, State, Structure};
+use crate::dynamics::{DynamicsError, MAX_ZETA, Parameters, Simulator, State, Structure};
 
 use super::resources::BundledModel;
 use super::types::{Category, Logger, Status};
@@ -62,7 +62,7 @@ pub const THREADS_VARIABLE: &str = "WETMODES_THREADS";
 /// The size of the FMU's own BEM thread pool: `setting` (the value of [`THREADS_VARIABLE`]) if
 /// given, else the cores available to the process. The BEM never runs on the master's global
 /// rayon pool, so its parallelism is bounded and the master's own pool is left alone.
-pub fn bem_threads(setting: Option<&str>) -> Result<usize, String> {
+pub fn bem_threads(setting: Option<&str>) -> Result<usize, ThreadsSetting> {
     match setting {
         None => Ok(std::thread::available_parallelism().map_or(1, usize::from)),
         Some(text) => text
@@ -70,8 +70,17 @@ pub fn bem_threads(setting: Option<&str>) -> Result<usize, String> {
             .parse::<usize>()
             .ok()
             .filter(|&n| n > 0)
-            .ok_or_else(|| format!("{THREADS_VARIABLE}={text} is not a positive whole number")),
+            .ok_or_else(|| ThreadsSetting {
+                setting: text.to_string(),
+            }),
     }
+}
+
+/// A [`THREADS_VARIABLE`] that is not a number of threads.
+#[derive(Debug, PartialEq, thiserror::Error)]
+#[error("{THREADS_VARIABLE}={setting} is not a positive whole number")]
+pub struct ThreadsSetting {
+    pub setting: String,
 }
 
 /// The highest output derivative order fmi2GetRealOutputDerivatives answers
@@ -165,6 +174,14 @@ impl Instance {
     /// Marks the instance unusable after a panic was caught at the C boundary.
     pub fn set_fatal(&mut self) {
         self.phase = Phase::Fatal;
+    }
+
+    /// Logs `context: error` and answers the status of [`status_of`] for it.
+    fn fail(&self, context: &str, error: &DynamicsError) -> Status {
+        let status = status_of(error);
+        self.logger
+            .log(status, Category::Error, &format!("{context}{error}"));
+        status
     }
 
     /// Logs `text` as the reason of an fmi2Error and returns fmi2Error.
@@ -292,7 +309,7 @@ impl Instance {
     }
 
     /// The structure (added mass at the model's density) from the process cache, or by the BEM.
-    fn structure(&self) -> Result<Arc<Structure>, String> {
+    fn structure(&self) -> Result<Arc<Structure>, StructureError> {
         if let Some(s) = &self.structure {
             return Ok(s.clone());
         }
@@ -323,7 +340,7 @@ impl Instance {
             .num_threads(threads)
             .thread_name(|i| format!("wetmodes-bem-{i}"))
             .build()
-            .map_err(|e| format!("cannot start the BEM's {threads} threads: {e}"))?;
+            .map_err(|error| StructureError::Pool { threads, error })?;
         let model = &self.bundled.model;
         // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
         // the one the analysis reports.
@@ -357,8 +374,8 @@ impl Instance {
         });
         let structure = match result {
             Ok(Ok(s)) => Arc::new(s),
-            Ok(Err(e)) => return Err(e.to_string()),
-            Err(_) => return Err("the added-mass computation panicked".to_string()),
+            Ok(Err(e)) => return Err(StructureError::Dynamics(e)),
+            Err(_) => return Err(StructureError::Panicked),
         };
         self.progress(&format!(
             "generalized added mass computed in {:.3} s",
@@ -375,11 +392,11 @@ impl Instance {
         };
         let started = Instant::now();
         let mut simulator = Simulator::new(structure, self.parameters.clone(), self.start_time)
-            .map_err(|e| self.error(&format!("cannot start the simulation: {e}")))?;
+            .map_err(|e| self.fail("cannot start the simulation: ", &e))?;
         simulator
             .set_force(&self.force)
             .and_then(|()| simulator.set_force_rate(&self.force_rate))
-            .map_err(|e| self.error(&e.to_string()))?;
+            .map_err(|e| self.fail("", &e))?;
         self.progress(&format!(
             "wet modes for rho = {} kg/m3 computed in {:.6} s: {} Hz",
             self.parameters.rho,
@@ -407,7 +424,7 @@ impl Instance {
             let result = simulator
                 .set_force(&self.force)
                 .and_then(|()| simulator.set_force_rate(&self.force_rate));
-            result.map_err(|e| self.error(&e.to_string()))?;
+            result.map_err(|e| self.fail("", &e))?;
             self.inputs_changed = false;
         }
         Ok(())
@@ -719,7 +736,7 @@ impl Instance {
             .set_time(communication_point)
             .and_then(|()| simulator.step(step_size));
         if let Err(e) = result {
-            return self.error(&format!("fmi2DoStep: {e}"));
+            return self.fail("fmi2DoStep: ", &e);
         }
         // The inputs held after the step are the extrapolated ones, f(tc + h). An input
         // derivative holds for the step it was given for: the next step interpolates only with
@@ -727,7 +744,7 @@ impl Instance {
         self.force.copy_from_slice(simulator.force());
         self.force_rate.fill(0.0);
         if let Err(e) = simulator.set_force_rate(&self.force_rate) {
-            return self.error(&format!("fmi2DoStep: {e}"));
+            return self.fail("fmi2DoStep: ", &e);
         }
         Status::Ok
     }
@@ -826,8 +843,8 @@ impl Instance {
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Status> {
         let fail = |e: String| self.error(&format!("fmi2DeSerializeFMUstate: {e}"));
-        let (state, rest) =
-            State::from_bytes(bytes, &self.bundled.guid).map_err(|e| fail(e.to_string()))?;
+        let (state, rest) = State::from_bytes(bytes, &self.bundled.guid)
+            .map_err(|e| self.fail("fmi2DeSerializeFMUstate: ", &e))?;
         let phase = match rest {
             [code] => Phase::from_code(*code)
                 .filter(|&p| p != Phase::Fatal)
@@ -850,6 +867,60 @@ impl Instance {
     }
 }
 
+/// Why the added mass of an instance could not be had.
+#[derive(Debug, thiserror::Error)]
+enum StructureError {
+    #[error("the added-mass computation panicked")]
+    Panicked,
+    #[error(transparent)]
+    Threads(#[from] ThreadsSetting),
+    #[error("cannot start the BEM's {threads} threads: {error}")]
+    Pool {
+        threads: usize,
+        error: rayon::ThreadPoolBuildError,
+    },
+    #[error(transparent)]
+    Dynamics(DynamicsError),
+}
+
+/// The FMI status that answers a failure of the plain-Rust layers below. Every one of them
+/// leaves the instance consistent (a failed call changes no state, a failed initialization moves
+/// the instance to its error phase), so each answers fmi2Error with its message logged; fmi2Fatal
+/// is kept for a panic caught at the C boundary. The match names every variant, so that a new
+/// one has to be placed here.
+fn status_of(error: &DynamicsError) -> Status {
+    use DynamicsError as E;
+    match error {
+        // The structure: the BEM, the wet analysis, the sizes of its parts.
+        E::NoModes
+        | E::StiffnessCount { .. }
+        | E::AddedMassShape { .. }
+        | E::ReferenceDensity { .. }
+        | E::AddedMass(_)
+        | E::WetAnalysis(_)
+        | E::StepMap { .. } => Status::Error,
+        // Parameters, inputs and times the master set.
+        E::Density { .. }
+        | E::Length { .. }
+        | E::NonFinite { .. }
+        | E::Zeta { .. }
+        | E::StartTime { .. }
+        | E::Time { .. }
+        | E::StepSize { .. } => Status::Error,
+        // A state the master handed back.
+        E::NoMotion
+        | E::StateSize { .. }
+        | E::NotAState
+        | E::StateVersion { .. }
+        | E::ForeignState { .. }
+        | E::MotionFlag { .. }
+        | E::BadLength
+        | E::Truncated => Status::Error,
+        // A step that would leave the range of floating-point numbers (it is not taken).
+        E::StepOverflow { .. } => Status::Error,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -860,7 +931,7 @@ mod tests {
         assert_eq!(bem_threads(Some(" 1 ")), Ok(1));
         assert!(bem_threads(None).unwrap() >= 1);
         for bad in ["0", "-2", "many", ""] {
-            let e = bem_threads(Some(bad)).unwrap_err();
+            let e = bem_threads(Some(bad)).unwrap_err().to_string();
             assert!(e.contains(THREADS_VARIABLE) && e.contains(bad), "{e}");
         }
     }

@@ -4,20 +4,20 @@
 
 use std::collections::HashMap;
 
-use super::{Model, mesh::Mesh};
+use super::{Model, error::Invalid, mesh::Mesh};
 use crate::geometry::{angle_degrees, cross, distance, dot, norm, sub};
 
 /// A panel whose two triangles (split along a diagonal) meet at more than this angle is
 /// "strongly warped": a bilinear element then no longer describes the surface it stands for.
-const MAX_WARP_DEGREES: f64 = 30.0;
+pub(super) const MAX_WARP_DEGREES: f64 = 30.0;
 
 /// A panel whose area is below this fraction of its longest edge squared has zero area.
 const MIN_AREA_RATIO: f64 = 1e-8;
 
-/// Checks every invariant the rest of wetmodes relies on; the error is a message naming the item.
-pub(super) fn validate(model: &Model) -> Result<(), String> {
+/// Checks every invariant the rest of wetmodes relies on; the error names the item.
+pub(super) fn validate(model: &Model) -> Result<(), Invalid> {
     if model.name.trim().is_empty() {
-        return Err("the model name is empty".to_string());
+        return Err(Invalid::EmptyName);
     }
     check_text("the model name", &model.name, false)?;
     check_text("the model description", &model.description, true)?;
@@ -45,128 +45,129 @@ pub(super) fn validate(model: &Model) -> Result<(), String> {
 /// Names and descriptions end up in modelDescription.xml and in reports: a character XML 1.0
 /// cannot hold (§2.2: controls other than tab, line feed and carriage return, and U+FFFE,
 /// U+FFFF) is refused, and a name holds no control character at all.
-fn check_text(what: &str, text: &str, multiline: bool) -> Result<(), String> {
+fn check_text(item: &str, text: &str, multiline: bool) -> Result<(), Invalid> {
     let bad = text.chars().find(|&c| {
         let whitespace = matches!(c, '\t' | '\n' | '\r');
         (c.is_control() && !(multiline && whitespace)) || matches!(c, '\u{fffe}' | '\u{ffff}')
     });
-    match bad {
-        None => Ok(()),
-        Some(c) => Err(format!(
-            "{what} {text:?} holds the character U+{:04X}, which {} cannot carry",
-            u32::from(c),
-            if multiline { "an XML file" } else { "a name" }
-        )),
-    }
+    let Some(c) = bad else {
+        return Ok(());
+    };
+    let (item, text, code) = (item.to_string(), text.to_string(), u32::from(c));
+    Err(if multiline {
+        Invalid::TextCharacter { item, text, code }
+    } else {
+        Invalid::NameCharacter { item, text, code }
+    })
 }
 
 /// The range of lengths (the mesh's extent, in m) the BEM is trusted with: its kernels and
 /// quadrature form up to third powers of lengths and of their inverses.
-const LENGTH_RANGE: (f64, f64) = (1e-50, 1e50);
+pub(super) const LENGTH_RANGE: (f64, f64) = (1e-50, 1e50);
 
 /// The range of the per-mode magnitudes a_r, c_r and of the added-mass scale ρ L³ U² (L the
 /// mesh's extent, U the largest displacement of a mode): the wet analysis multiplies two of
 /// them, which then stay normal floating-point numbers.
-const MAGNITUDE_RANGE: (f64, f64) = (1e-150, 1e150);
+pub(super) const MAGNITUDE_RANGE: (f64, f64) = (1e-150, 1e150);
 
 /// Refuses meshes whose lengths floating point cannot carry through the BEM (issue 8: a mesh
 /// scaled by 1e100 gave NaN results).
-fn check_mesh_extent(mesh: &Mesh) -> Result<(), String> {
+fn check_mesh_extent(mesh: &Mesh) -> Result<(), Invalid> {
     let extent = mesh
         .nodes
         .iter()
         .flat_map(|n| n.iter())
         .fold(0.0f64, |m, x| m.max(x.abs()));
-    let (lo, hi) = LENGTH_RANGE;
-    if extent > hi {
-        return Err(format!(
-            "the mesh reaches {extent:e} m from the origin: lengths above {hi:e} m cannot be \
-             computed with (wrong units?)"
-        ));
+    if extent > LENGTH_RANGE.1 {
+        return Err(Invalid::MeshTooLarge { extent });
     }
     let diagonal = mesh.bounding_box_diagonal();
-    if diagonal < lo {
-        return Err(format!(
-            "the mesh is {diagonal:e} m across: lengths below {lo:e} m cannot be computed with \
-             (wrong units?)"
-        ));
+    if diagonal < LENGTH_RANGE.0 {
+        return Err(Invalid::MeshTooSmall { diagonal });
     }
     Ok(())
 }
 
 /// Refuses modes whose numbers floating point cannot carry through the analysis (issue 8: a
 /// density of 1e300 or a generalized mass of 5e-324 gave NaN results).
-fn check_mode_magnitudes(model: &Model) -> Result<(), String> {
-    let diagonal = model.mesh.bounding_box_diagonal();
+fn check_mode_magnitudes(model: &Model) -> Result<(), Invalid> {
+    let extent = model.mesh.bounding_box_diagonal();
     let (lo, hi) = MAGNITUDE_RANGE;
     let in_range = |v: f64| v == 0.0 || (lo..=hi).contains(&v.abs());
-    let scale = model.fluid.density * diagonal.powi(3);
+    let density = model.fluid.density;
     for (index, mode) in model.modes.iter().enumerate() {
-        let label = format!("mode {} (\"{}\")", index + 1, mode.name);
-        let a = mode.generalized_mass;
-        if !in_range(a) {
-            return Err(format!(
-                "{label} has generalized mass {a:e} kg·m², outside the {lo:e}..{hi:e} that the \
-                 wet analysis can compute with (wrong units?)"
-            ));
+        let (r, name) = (index + 1, || mode.name.clone());
+        let mass = mode.generalized_mass;
+        if !in_range(mass) {
+            return Err(Invalid::MassMagnitude {
+                mode: r,
+                name: name(),
+                mass,
+            });
         }
-        let c = mode.generalized_stiffness();
-        if !in_range(c) {
-            return Err(format!(
-                "{label} has generalized stiffness (2π f)² a = {c:e} N·m, outside the \
-                 {lo:e}..{hi:e} that the wet analysis can compute with"
-            ));
+        let stiffness = mode.generalized_stiffness();
+        if !in_range(stiffness) {
+            return Err(Invalid::StiffnessMagnitude {
+                mode: r,
+                name: name(),
+                stiffness,
+            });
         }
-        let u = mode
+        let displacement = mode
             .shape
             .iter()
             .flat_map(|d| d.iter())
             .fold(0.0f64, |m, x| m.max(x.abs()));
-        let added = scale * u * u;
+        let added = density * extent.powi(3) * displacement * displacement;
         if !in_range(added) {
-            return Err(format!(
-                "{label}: its added mass is of the order ρ L³ U² = {added:e} kg·m² (density \
-                 {:e} kg/m³, mesh extent L = {diagonal:e} m, largest displacement U = {u:e}), \
-                 outside the {lo:e}..{hi:e} that the BEM can compute with",
-                model.fluid.density
-            ));
+            return Err(Invalid::AddedMassMagnitude {
+                mode: r,
+                name: name(),
+                added,
+                density,
+                extent,
+                displacement,
+            });
         }
     }
     Ok(())
 }
 
-fn check_fluid(model: &Model) -> Result<(), String> {
+fn check_fluid(model: &Model) -> Result<(), Invalid> {
     let density = model.fluid.density;
     if !(density.is_finite() && density > 0.0) {
-        return Err(format!(
-            "fluid density {density} kg/m³ is not a positive number"
-        ));
+        return Err(Invalid::Density { density });
     }
     if let Some(z) = model.fluid.free_surface_z
         && !z.is_finite()
     {
-        return Err(format!("free_surface_z {z} is not a finite number"));
+        return Err(Invalid::FreeSurface { z });
     }
     Ok(())
 }
 
-fn check_mesh_indices(mesh: &Mesh) -> Result<(), String> {
+fn check_mesh_indices(mesh: &Mesh) -> Result<(), Invalid> {
     if mesh.panels.is_empty() {
-        return Err("the mesh has no panels".to_string());
+        return Err(Invalid::NoPanels);
     }
     for (i, node) in mesh.nodes.iter().enumerate() {
         if node.iter().any(|x| !x.is_finite()) {
-            return Err(format!("node {i} has a non-finite coordinate {node:?}"));
+            return Err(Invalid::NonFiniteNode {
+                node: i,
+                position: *node,
+            });
         }
     }
     let mut used = vec![false; mesh.nodes.len()];
     for (p, panel) in mesh.panels.iter().enumerate() {
         for &n in panel {
             if n >= mesh.nodes.len() {
-                return Err(format!(
-                    "panel {p} {panel:?} refers to node {n}, but there are only {} nodes",
-                    mesh.nodes.len()
-                ));
+                return Err(Invalid::NodeOutOfRange {
+                    panel: p,
+                    nodes: *panel,
+                    node: n,
+                    count: mesh.nodes.len(),
+                });
             }
             used[n] = true;
         }
@@ -174,20 +175,20 @@ fn check_mesh_indices(mesh: &Mesh) -> Result<(), String> {
         let triangle_distinct = a != b && b != c && a != c;
         let quad_distinct = d != a && d != b && d != c;
         if !triangle_distinct || !(quad_distinct || d == c) {
-            return Err(format!(
-                "panel {p} {panel:?} has a repeated node (only a triangle written as \
-                 [n1, n2, n3, n3] may repeat one)"
-            ));
+            return Err(Invalid::RepeatedNode {
+                panel: p,
+                nodes: *panel,
+            });
         }
     }
     if let Some(n) = used.iter().position(|&u| !u) {
-        return Err(format!("node {n} is not used by any panel"));
+        return Err(Invalid::UnusedNode { node: n });
     }
     Ok(())
 }
 
 /// Two nodes at the same place split the surface into pieces that do not see each other.
-fn check_coincident_nodes(mesh: &Mesh) -> Result<(), String> {
+fn check_coincident_nodes(mesh: &Mesh) -> Result<(), Invalid> {
     let tol = mesh.length_tolerance();
     let mut order: Vec<usize> = (0..mesh.nodes.len()).collect();
     order.sort_by(|&i, &j| mesh.nodes[i][0].total_cmp(&mesh.nodes[j][0]));
@@ -198,18 +199,18 @@ fn check_coincident_nodes(mesh: &Mesh) -> Result<(), String> {
             }
             if distance(mesh.nodes[i], mesh.nodes[j]) <= tol {
                 let (first, second) = (i.min(j), i.max(j));
-                return Err(format!(
-                    "nodes {first} and {second} coincide at {:?}: panels must share nodes, not \
-                     copies of them",
-                    mesh.nodes[first]
-                ));
+                return Err(Invalid::CoincidentNodes {
+                    first,
+                    second,
+                    position: mesh.nodes[first],
+                });
             }
         }
     }
     Ok(())
 }
 
-fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
+fn check_panel_geometry(mesh: &Mesh) -> Result<(), Invalid> {
     for p in 0..mesh.panels.len() {
         let x = mesh.corners(p);
         let triangle = Mesh::is_triangle(&mesh.panels[p]);
@@ -225,7 +226,10 @@ fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
         };
         let area = 0.5 * norm(vector_area);
         if area <= MIN_AREA_RATIO * longest * longest {
-            return Err(format!("panel {p} {:?} has zero area", mesh.panels[p]));
+            return Err(Invalid::ZeroArea {
+                panel: p,
+                nodes: mesh.panels[p],
+            });
         }
         if triangle {
             continue;
@@ -233,12 +237,12 @@ fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
         for i in 0..4 {
             let corner_normal = cross(sub(x[(i + 1) % 4], x[i]), sub(x[(i + 3) % 4], x[i]));
             if dot(corner_normal, vector_area) <= 0.0 {
-                return Err(format!(
-                    "panel {p} {:?} is folded or not convex at its corner {} (node {})",
-                    mesh.panels[p],
-                    i + 1,
-                    mesh.panels[p][i]
-                ));
+                return Err(Invalid::Folded {
+                    panel: p,
+                    nodes: mesh.panels[p],
+                    corner: i + 1,
+                    node: mesh.panels[p][i],
+                });
             }
         }
         let warp = angle_degrees(
@@ -250,35 +254,37 @@ fn check_panel_geometry(mesh: &Mesh) -> Result<(), String> {
             cross(sub(x[2], x[1]), sub(x[3], x[1])),
         ));
         if warp > MAX_WARP_DEGREES {
-            return Err(format!(
-                "panel {p} {:?} is strongly warped: its two triangles meet at {warp:.1}° \
-                 (at most {MAX_WARP_DEGREES}° allowed)",
-                mesh.panels[p]
-            ));
+            return Err(Invalid::Warped {
+                panel: p,
+                nodes: mesh.panels[p],
+                degrees: warp,
+            });
         }
     }
     Ok(())
 }
 
-fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), String> {
+fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), Invalid> {
     let tol = mesh.length_tolerance();
     for (p, panel) in mesh.panels.iter().enumerate() {
         if panel
             .iter()
             .all(|&n| (mesh.nodes[n][2] - free_surface_z).abs() <= tol)
         {
-            return Err(format!(
-                "panel {p} lies in the free surface z = {free_surface_z} m: a lid or deck is not \
-                 wetted surface"
-            ));
+            return Err(Invalid::InFreeSurface {
+                panel: p,
+                free_surface_z,
+            });
         }
         for &n in panel {
             let z = mesh.nodes[n][2];
             if z > free_surface_z + tol {
-                return Err(format!(
-                    "panel {p} lies above the free surface z = {free_surface_z} m: its node {n} \
-                     is at z = {z} m (the wetted surface ends at the waterline)"
-                ));
+                return Err(Invalid::AboveFreeSurface {
+                    panel: p,
+                    free_surface_z,
+                    node: n,
+                    z,
+                });
             }
         }
     }
@@ -287,7 +293,7 @@ fn check_below_free_surface(mesh: &Mesh, free_surface_z: f64) -> Result<(), Stri
 
 /// Every edge joins exactly two panels that run along it in opposite directions; only an edge on
 /// the free surface (the waterline) may belong to one panel.
-fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
+fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), Invalid> {
     let tol = mesh.length_tolerance();
     let mut edges: HashMap<(usize, usize), Vec<(usize, bool)>> = HashMap::new();
     for (p, panel) in mesh.panels.iter().enumerate() {
@@ -309,28 +315,27 @@ fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
                     (mesh.nodes[a][2] - z).abs() <= tol && (mesh.nodes[b][2] - z).abs() <= tol
                 });
                 if !on_free_surface {
-                    let hint = match free_surface_z {
-                        Some(_) => "below the free surface: the wetted surface has a hole",
-                        None => "in unbounded fluid the surface must be closed",
-                    };
-                    return Err(format!("edge ({a}, {b}) belongs to panel {p} only, {hint}"));
+                    return Err(Invalid::OpenEdge {
+                        edge: (a, b),
+                        panel: *p,
+                        free_surface: free_surface_z.is_some(),
+                    });
                 }
             }
             [(p, forward_p), (q, forward_q)] => {
                 if forward_p == forward_q {
-                    return Err(format!(
-                        "panels {p} and {q} have inconsistent orientation: both run along their \
-                         common edge ({a}, {b}) in the same direction"
-                    ));
+                    return Err(Invalid::InconsistentOrientation {
+                        first: *p,
+                        second: *q,
+                        edge: (a, b),
+                    });
                 }
             }
             more => {
-                let panels: Vec<usize> = more.iter().map(|(p, _)| *p).collect();
-                return Err(format!(
-                    "edge ({a}, {b}) is shared by {} panels {panels:?}: the surface is not a \
-                     manifold",
-                    panels.len()
-                ));
+                return Err(Invalid::NonManifoldEdge {
+                    edge: (a, b),
+                    panels: more.iter().map(|(p, _)| *p).collect(),
+                });
             }
         }
     }
@@ -341,7 +346,7 @@ fn check_edges(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
 /// if there is one), V = ∫ (z − z₀) n_z dS by the divergence theorem with z₀ on the lid, is
 /// positive when its normals point out of the body into the fluid. Each piece is checked on its
 /// own: two hulls, one of them numbered the wrong way round, would pass a check of the total.
-fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), String> {
+fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> Result<(), Invalid> {
     let z0 = free_surface_z.unwrap_or(0.0);
     let pieces = connected_pieces(mesh);
     let count = pieces.iter().max().map_or(0, |&p| p + 1);
@@ -352,16 +357,10 @@ fn check_normals_point_into_fluid(mesh: &Mesh, free_surface_z: Option<f64>) -> R
     for (piece, &volume) in volumes.iter().enumerate() {
         if volume <= 0.0 {
             let first = pieces.iter().position(|&p| p == piece).unwrap_or(0);
-            let which = if count > 1 {
-                format!("of the piece of the surface that holds panel {first} ")
-            } else {
-                String::new()
-            };
-            return Err(format!(
-                "the panel normals {which}point into the body (the volume enclosed by its panels \
-                 as oriented is {volume:.6e} m³): number each panel's nodes the other way round, \
-                 so that (n2 − n1) × (n4 − n1) points into the fluid"
-            ));
+            return Err(Invalid::InwardNormals {
+                piece: (count > 1).then_some(first),
+                volume,
+            });
         }
     }
     Ok(())
@@ -429,51 +428,58 @@ fn panel_volume(mesh: &Mesh, panel: usize, z0: f64) -> f64 {
     volume
 }
 
-fn check_modes(model: &Model) -> Result<(), String> {
+fn check_modes(model: &Model) -> Result<(), Invalid> {
     if model.modes.is_empty() {
-        return Err("the model has no modes".to_string());
+        return Err(Invalid::NoModes);
     }
     let nodes = model.mesh.nodes.len();
     let mut names: HashMap<&str, usize> = HashMap::new();
     for (index, mode) in model.modes.iter().enumerate() {
         let r = index + 1;
         if mode.name.trim().is_empty() {
-            return Err(format!("mode {r} has an empty name"));
+            return Err(Invalid::EmptyModeName { mode: r });
         }
         if let Some(first) = names.insert(mode.name.as_str(), r) {
-            return Err(format!(
-                "modes {first} and {r} have the same name \"{}\"",
-                mode.name
-            ));
+            return Err(Invalid::DuplicateModeName {
+                first,
+                second: r,
+                name: mode.name.clone(),
+            });
         }
-        let label = format!("mode {r} (\"{}\")", mode.name);
+        let name = || mode.name.clone();
         if !(mode.frequency_hz.is_finite() && mode.frequency_hz >= 0.0) {
-            return Err(format!(
-                "{label} has frequency {} Hz: it must be zero (rigid body) or positive",
-                mode.frequency_hz
-            ));
+            return Err(Invalid::Frequency {
+                mode: r,
+                name: name(),
+                frequency_hz: mode.frequency_hz,
+            });
         }
         if !(mode.generalized_mass.is_finite() && mode.generalized_mass > 0.0) {
-            return Err(format!(
-                "{label} has generalized mass {} kg·m²: it must be positive",
-                mode.generalized_mass
-            ));
+            return Err(Invalid::GeneralizedMass {
+                mode: r,
+                name: name(),
+                mass: mode.generalized_mass,
+            });
         }
         if mode.shape.len() != nodes {
-            return Err(format!(
-                "{label} has {} shape vectors for {nodes} nodes",
-                mode.shape.len()
-            ));
+            return Err(Invalid::ShapeLength {
+                mode: r,
+                name: name(),
+                vectors: mode.shape.len(),
+                nodes,
+            });
         }
         if let Some(n) = mode
             .shape
             .iter()
             .position(|u| u.iter().any(|x| !x.is_finite()))
         {
-            return Err(format!(
-                "{label} has a non-finite displacement {:?} at node {n}",
-                mode.shape[n]
-            ));
+            return Err(Invalid::NonFiniteDisplacement {
+                mode: r,
+                name: name(),
+                node: n,
+                displacement: mode.shape[n],
+            });
         }
     }
     Ok(())

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use anyhow::anyhow;
+
 use wetmodes::packaging;
 
 #[derive(clap::Args)]
@@ -21,7 +23,7 @@ pub struct FmuArgs {
     library: Option<PathBuf>,
 }
 
-pub fn fmu(args: &FmuArgs) -> Result<(), String> {
+pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     let identifier = match &args.model_identifier {
         Some(id) => id.clone(),
         None => {
@@ -30,7 +32,7 @@ pub fn fmu(args: &FmuArgs) -> Result<(), String> {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .ok_or_else(|| {
-                    format!(
+                    anyhow!(
                         "{}: no file name to take the model identifier from",
                         args.output.display()
                     )
@@ -46,13 +48,12 @@ pub fn fmu(args: &FmuArgs) -> Result<(), String> {
     let library = match &args.library {
         Some(path) => path.clone(),
         None => {
-            let (path, why) = packaging::default_library().map_err(|e| e.to_string())?;
+            let (path, why) = packaging::default_library()?;
             eprintln!("wetmodes: FMU library {}: {why}", path.display());
             path
         }
     };
-    packaging::write_fmu(&args.model, &args.output, &identifier, &library)
-        .map_err(|e| e.to_string())?;
+    packaging::write_fmu(&args.model, &args.output, &identifier, &library)?;
     eprintln!(
         "wrote {} (model identifier {identifier})",
         args.output.display()
