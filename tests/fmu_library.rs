@@ -94,7 +94,7 @@ fn distribution_library_needs_only_the_old_glibc_and_is_stripped() {
     let dynamic = objdump("-T", &library);
     let highest = dynamic
         .split_whitespace()
-        .filter_map(|w| w.strip_prefix("GLIBC_"))
+        .filter_map(|w| w.trim_matches(['(', ')']).strip_prefix("GLIBC_"))
         .filter(|v| v.chars().next().is_some_and(|c| c.is_ascii_digit()))
         .map(version)
         .max()
