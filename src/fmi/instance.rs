@@ -336,11 +336,6 @@ impl Instance {
             return Ok(s.clone());
         }
         let threads = bem_threads(std::env::var(THREADS_VARIABLE).ok().as_deref())?;
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|i| format!("wetmodes-bem-{i}"))
-            .build()
-            .map_err(|error| StructureError::Pool { threads, error })?;
         let model = &self.bundled.model;
         // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
         // the one the analysis reports.
@@ -360,13 +355,16 @@ impl Instance {
             // A closed receiver only means nobody listens any more.
             let _ = sender.send(text.to_string());
         });
+        // The BEM runs on a pool of its own (WETMODES_THREADS, else as many threads as cores),
+        // dropped when it is done: the master's process may use rayon's global pool for its own
+        // work.
         let options = bem::Options {
             progress: Some(progress),
+            threads,
             ..defaults
         };
         let result = std::thread::scope(|scope| {
-            let worker =
-                scope.spawn(move || pool.install(|| Structure::from_model(model, &options)));
+            let worker = scope.spawn(move || Structure::from_model(model, &options));
             for text in receiver {
                 self.progress(&text);
             }
@@ -874,11 +872,6 @@ enum StructureError {
     Panicked,
     #[error(transparent)]
     Threads(#[from] ThreadsSetting),
-    #[error("cannot start the BEM's {threads} threads: {error}")]
-    Pool {
-        threads: usize,
-        error: rayon::ThreadPoolBuildError,
-    },
     #[error(transparent)]
     Dynamics(DynamicsError),
 }
