@@ -132,6 +132,11 @@ pub enum BemError {
     Breakdown,
     #[error("model \"{model}\": the collocation system is singular (non-finite potentials)")]
     Singular { model: String },
+    #[error(
+        "model \"{model}\": the added mass overflows the range of floating-point numbers (an \
+         entry is {value})"
+    )]
+    Overflow { model: String, value: f64 },
     #[error("cannot start {threads} worker threads: {error}")]
     ThreadPool {
         threads: usize,
@@ -341,10 +346,19 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
         par,
     );
     timings.assembly_s += start.elapsed().as_secs_f64();
+    if let Some(&value) = raw.iter().find(|v| !v.is_finite()) {
+        return Err(BemError::Overflow {
+            model: model.name.clone(),
+            value,
+        });
+    }
     let symmetric = 0.5 * (&raw + raw.transpose());
-    let norm = raw.norm();
-    let asymmetry = if norm > 0.0 {
-        (&raw - raw.transpose()).norm() / norm
+    // ‖A − Aᵀ‖/‖A‖ of A scaled by its largest entry: the same ratio, with no square that could
+    // overflow or underflow.
+    let largest = raw.amax();
+    let asymmetry = if largest > 0.0 {
+        let scaled = &raw / largest;
+        (&scaled - scaled.transpose()).norm() / scaled.norm()
     } else {
         0.0
     };

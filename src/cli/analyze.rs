@@ -12,6 +12,16 @@ use wetmodes::hydrostatics::SurfaceHydrostatics;
 use wetmodes::model::Model;
 use wetmodes::wet;
 
+/// True if `value` holds a JSON null anywhere.
+fn holds_null(value: &serde_json::Value) -> bool {
+    match value {
+        serde_json::Value::Null => true,
+        serde_json::Value::Array(a) => a.iter().any(holds_null),
+        serde_json::Value::Object(o) => o.values().any(holds_null),
+        _ => false,
+    }
+}
+
 /// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model.
 pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
     let start = Instant::now();
@@ -55,6 +65,13 @@ pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
                 "total": total_s,
             },
         });
+        // serde_json writes NaN and ±inf as null; no field of the report is null on purpose.
+        if holds_null(&report) {
+            anyhow::bail!(
+                "{}: the analysis gave a non-finite number; no report is printed",
+                path.display()
+            );
+        }
         println!("{report}");
         return Ok(());
     }

@@ -9,7 +9,7 @@
 use thiserror::Error;
 
 use super::mesh::Panel;
-use super::validate::MAX_WARP_DEGREES;
+use super::validate::{LENGTH_RANGE, MAGNITUDE_RANGE, MAX_WARP_DEGREES};
 use super::{FORMAT, FORMAT_VERSION};
 
 /// Why a model was rejected. Displays as "SOURCE: what is wrong".
@@ -39,6 +39,9 @@ pub enum ModelErrorKind {
     MissingVersion,
     #[error("does not match the model format: {0}")]
     Schema(serde_json::Error),
+    /// An object with the same key twice (serde_json alone would keep the last one).
+    #[error("{0}")]
+    DuplicateKey(serde_json::Error),
     /// The file parses, but the model breaks an invariant.
     #[error(transparent)]
     Invalid(#[from] Invalid),
@@ -49,6 +52,71 @@ pub enum ModelErrorKind {
 pub enum Invalid {
     #[error("the model name is empty")]
     EmptyName,
+    /// A name (`item`: "the model name", "the name of mode 2") with a control character or a
+    /// character XML 1.0 cannot hold; `code` is the character.
+    #[error("{item} {text:?} holds the character U+{code:04X}, which a name cannot carry")]
+    NameCharacter {
+        item: String,
+        text: String,
+        code: u32,
+    },
+    /// A free text (the description) with a character XML 1.0 cannot hold (§2.2).
+    #[error("{item} {text:?} holds the character U+{code:04X}, which an XML file cannot carry")]
+    TextCharacter {
+        item: String,
+        text: String,
+        code: u32,
+    },
+    #[error(
+        "the mesh reaches {extent:e} m from the origin: lengths above {hi:e} m cannot be \
+         computed with (wrong units?)",
+        hi = LENGTH_RANGE.1
+    )]
+    MeshTooLarge { extent: f64 },
+    #[error(
+        "the mesh is {diagonal:e} m across: lengths below {lo:e} m cannot be computed with \
+         (wrong units?)",
+        lo = LENGTH_RANGE.0
+    )]
+    MeshTooSmall { diagonal: f64 },
+    #[error(
+        "mode {mode} (\"{name}\") has generalized mass {mass:e} kg·m², outside the {lo:e}..{hi:e} \
+         that the wet analysis can compute with (wrong units?)",
+        lo = MAGNITUDE_RANGE.0,
+        hi = MAGNITUDE_RANGE.1
+    )]
+    MassMagnitude {
+        mode: usize,
+        name: String,
+        mass: f64,
+    },
+    #[error(
+        "mode {mode} (\"{name}\") has generalized stiffness (2π f)² a = {stiffness:e} N·m, \
+         outside the {lo:e}..{hi:e} that the wet analysis can compute with",
+        lo = MAGNITUDE_RANGE.0,
+        hi = MAGNITUDE_RANGE.1
+    )]
+    StiffnessMagnitude {
+        mode: usize,
+        name: String,
+        stiffness: f64,
+    },
+    /// ρ L³ U², the order of the mode's added mass, out of range.
+    #[error(
+        "mode {mode} (\"{name}\"): its added mass is of the order ρ L³ U² = {added:e} kg·m² \
+         (density {density:e} kg/m³, mesh extent L = {extent:e} m, largest displacement \
+         U = {displacement:e}), outside the {lo:e}..{hi:e} that the BEM can compute with",
+        lo = MAGNITUDE_RANGE.0,
+        hi = MAGNITUDE_RANGE.1
+    )]
+    AddedMassMagnitude {
+        mode: usize,
+        name: String,
+        added: f64,
+        density: f64,
+        extent: f64,
+        displacement: f64,
+    },
     #[error("fluid density {density} kg/m³ is not a positive number")]
     Density { density: f64 },
     #[error("free_surface_z {z} is not a finite number")]

@@ -20,8 +20,18 @@ pub(super) fn validate(model: &Model) -> Result<(), Invalid> {
     if model.name.trim().is_empty() {
         return Err(Invalid::EmptyName);
     }
+    check_text("the model name", &model.name, false)?;
+    check_text("the model description", &model.description, true)?;
+    for (index, mode) in model.modes.iter().enumerate() {
+        check_text(
+            &format!("the name of mode {}", index + 1),
+            &mode.name,
+            false,
+        )?;
+    }
     check_fluid(model)?;
     check_mesh_indices(&model.mesh)?;
+    check_mesh_extent(&model.mesh)?;
     check_coincident_nodes(&model.mesh)?;
     check_panel_geometry(&model.mesh)?;
     if let Some(z) = model.fluid.free_surface_z {
@@ -30,7 +40,8 @@ pub(super) fn validate(model: &Model) -> Result<(), Invalid> {
     check_edges(&model.mesh, model.fluid.free_surface_z)?;
     check_normals_point_into_fluid(&model.mesh, model.fluid.free_surface_z)?;
     check_modes(model)?;
-    check_rigid_body(model)
+    check_rigid_body(model)?;
+    check_mode_magnitudes(model)
 }
 
 /// `mass_properties` must describe a body; `hydrostatics: true` needs them and a free surface;
@@ -81,6 +92,97 @@ fn check_rigid_body(model: &Model) -> Result<(), Invalid> {
             Ok(())
         }
     }
+}
+
+/// Names and descriptions end up in modelDescription.xml and in reports: a character XML 1.0
+/// cannot hold (§2.2: controls other than tab, line feed and carriage return, and U+FFFE,
+/// U+FFFF) is refused, and a name holds no control character at all.
+fn check_text(item: &str, text: &str, multiline: bool) -> Result<(), Invalid> {
+    let bad = text.chars().find(|&c| {
+        let whitespace = matches!(c, '\t' | '\n' | '\r');
+        (c.is_control() && !(multiline && whitespace)) || matches!(c, '\u{fffe}' | '\u{ffff}')
+    });
+    let Some(c) = bad else {
+        return Ok(());
+    };
+    let (item, text, code) = (item.to_string(), text.to_string(), u32::from(c));
+    Err(if multiline {
+        Invalid::TextCharacter { item, text, code }
+    } else {
+        Invalid::NameCharacter { item, text, code }
+    })
+}
+
+/// The range of lengths (the mesh's extent, in m) the BEM is trusted with: its kernels and
+/// quadrature form up to third powers of lengths and of their inverses.
+pub(super) const LENGTH_RANGE: (f64, f64) = (1e-50, 1e50);
+
+/// The range of the per-mode magnitudes a_r, c_r and of the added-mass scale ρ L³ U² (L the
+/// mesh's extent, U the largest displacement of a mode): the wet analysis multiplies two of
+/// them, which then stay normal floating-point numbers.
+pub(super) const MAGNITUDE_RANGE: (f64, f64) = (1e-150, 1e150);
+
+/// Refuses meshes whose lengths floating point cannot carry through the BEM (issue 8: a mesh
+/// scaled by 1e100 gave NaN results).
+fn check_mesh_extent(mesh: &Mesh) -> Result<(), Invalid> {
+    let extent = mesh
+        .nodes
+        .iter()
+        .flat_map(|n| n.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    if extent > LENGTH_RANGE.1 {
+        return Err(Invalid::MeshTooLarge { extent });
+    }
+    let diagonal = mesh.bounding_box_diagonal();
+    if diagonal < LENGTH_RANGE.0 {
+        return Err(Invalid::MeshTooSmall { diagonal });
+    }
+    Ok(())
+}
+
+/// Refuses modes whose numbers floating point cannot carry through the analysis (issue 8: a
+/// density of 1e300 or a generalized mass of 5e-324 gave NaN results).
+fn check_mode_magnitudes(model: &Model) -> Result<(), Invalid> {
+    let extent = model.mesh.bounding_box_diagonal();
+    let (lo, hi) = MAGNITUDE_RANGE;
+    let in_range = |v: f64| v == 0.0 || (lo..=hi).contains(&v.abs());
+    let density = model.fluid.density;
+    for (index, mode) in model.modes.iter().enumerate() {
+        let (r, name) = (index + 1, || mode.name.clone());
+        let mass = mode.generalized_mass;
+        if !in_range(mass) {
+            return Err(Invalid::MassMagnitude {
+                mode: r,
+                name: name(),
+                mass,
+            });
+        }
+        let stiffness = mode.generalized_stiffness();
+        if !in_range(stiffness) {
+            return Err(Invalid::StiffnessMagnitude {
+                mode: r,
+                name: name(),
+                stiffness,
+            });
+        }
+        let displacement = mode
+            .shape
+            .iter()
+            .flat_map(|d| d.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let added = density * extent.powi(3) * displacement * displacement;
+        if !in_range(added) {
+            return Err(Invalid::AddedMassMagnitude {
+                mode: r,
+                name: name(),
+                added,
+                density,
+                extent,
+                displacement,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn check_fluid(model: &Model) -> Result<(), Invalid> {

@@ -80,6 +80,20 @@ pub fn check_model_identifier(id: &str) -> Result<(), PackagingError> {
     }
 }
 
+/// A modelIdentifier made from a file name: every character that cannot be in a C identifier
+/// becomes `_`, and a leading digit (or an empty name) gets a `_` in front: `my-ship` gives
+/// `my_ship`, `2nd hull` gives `_2nd_hull`.
+pub fn model_identifier_from(name: &str) -> String {
+    let mut id: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !id.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        id.insert(0, '_');
+    }
+    id
+}
+
 /// The generated modelDescription.xml of `model`, read from the file bytes `model_bytes`.
 pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &str) -> String {
     let layout = Layout::new(model.mode_count());
@@ -258,13 +272,36 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     xml
 }
 
-/// The shared library next to the running executable (where cargo puts both).
-pub fn default_library() -> Result<PathBuf, PackagingError> {
+/// The FMU library `wetmodes fmu` takes by default: the distribution build of
+/// build/fmu-library.sh (`fmu/libwetmodes.so` beside the executable: linked against an old glibc
+/// baseline, stripped) unless the plain cargo build beside the executable is newer, which is then
+/// taken (a stale distribution build must not go into an FMU unnoticed); the second value says
+/// why the one returned was chosen.
+pub fn default_library() -> Result<(PathBuf, String), PackagingError> {
     let exe = std::env::current_exe().map_err(PackagingError::Executable)?;
     let dir = exe
         .parent()
         .ok_or_else(|| PackagingError::NoParent(exe.clone()))?;
-    Ok(dir.join(LIBRARY_FILE))
+    let plain = dir.join(LIBRARY_FILE);
+    let distribution = dir.join("fmu").join(LIBRARY_FILE);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    Ok(match (modified(&distribution), modified(&plain)) {
+        (Some(d), Some(p)) if p > d => (
+            plain,
+            format!(
+                "the plain build, newer than {} (run build/fmu-library.sh for the \
+                 distribution build)",
+                distribution.display()
+            ),
+        ),
+        (Some(_), _) => (distribution, "the distribution build".to_string()),
+        (None, _) => (
+            plain,
+            "the plain build (build/fmu-library.sh makes the distribution build, which loads \
+             on older Linux)"
+                .to_string(),
+        ),
+    })
 }
 
 /// Writes the FMU archive `output` for the model file `model_path` (its bytes are bundled
