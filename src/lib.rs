@@ -13,6 +13,7 @@ pub mod dynamics;
 pub mod example;
 pub mod fmi;
 mod geometry;
+pub mod import;
 pub mod model;
 pub mod packaging;
 pub mod wet;

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod cli;
 mod cli_example;
 mod cli_fmu;
+mod cli_import;
 
 #[derive(Parser)]
 #[command(
@@ -49,6 +50,8 @@ enum Command {
     },
     /// Package a model as an FMI 2.0 co-simulation FMU.
     Fmu(cli_fmu::FmuArgs),
+    /// Import an FE model's dry modes onto the wetted panels as a model file.
+    Import(Box<cli_import::ImportArgs>),
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -78,6 +81,7 @@ fn main() -> ExitCode {
         Command::Example { example } => cli_example::example(example),
         Command::PaperTables { mesh } => cli_example::paper_tables(mesh),
         Command::Fmu(args) => cli_fmu::fmu(&args),
+        Command::Import(args) => cli_import::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

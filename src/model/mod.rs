@@ -11,6 +11,7 @@
 
 mod mesh;
 mod modes;
+mod points;
 mod validate;
 
 use std::fmt;
@@ -20,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 pub use mesh::{Mesh, Panel};
 pub use modes::DryMode;
+pub use points::Point;
 
 /// The value of the `format` field of a model file.
 pub const FORMAT: &str = "wetmodes-model";
@@ -56,6 +58,8 @@ pub struct Model {
     pub mesh: Mesh,
     /// The dry modes; every shape has one displacement per mesh node.
     pub modes: Vec<DryMode>,
+    /// Named points with their displacement in every mode (optional in the file, may be empty).
+    pub points: Vec<Point>,
 }
 
 /// Why a model was rejected. The message names the source (file), the item and what is wrong.
@@ -86,6 +90,8 @@ struct ModelFile {
     fluid: Fluid,
     mesh: Mesh,
     modes: Vec<DryMode>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    points: Vec<Point>,
 }
 
 impl Model {
@@ -104,18 +110,28 @@ impl Model {
             fluid,
             mesh,
             modes,
+            points: Vec::new(),
         };
         model.validate(source)?;
         Ok(model)
     }
 
+    /// The model with `points` added, validated again.
+    pub fn with_points(mut self, source: &str, points: Vec<Point>) -> Result<Model, ModelError> {
+        self.points = points;
+        self.validate(source)?;
+        Ok(self)
+    }
+
     /// Checks every invariant of a model (see the module `validate`); `source` names it in the
     /// error.
     pub fn validate(&self, source: &str) -> Result<(), ModelError> {
-        validate::validate(self).map_err(|message| ModelError {
-            source: source.to_string(),
-            message,
-        })
+        validate::validate(self)
+            .and_then(|()| points::validate(&self.points, self.modes.len()))
+            .map_err(|message| ModelError {
+                source: source.to_string(),
+                message,
+            })
     }
 
     /// Parses and validates a model from JSON text. `source` names it in error messages.
@@ -159,7 +175,8 @@ impl Model {
             file.fluid,
             file.mesh,
             file.modes,
-        )
+        )?
+        .with_points(source, file.points)
     }
 
     /// Reads and validates a model file.
@@ -182,6 +199,7 @@ impl Model {
             fluid: self.fluid.clone(),
             mesh: self.mesh.clone(),
             modes: self.modes.clone(),
+            points: self.points.clone(),
         };
         serde_json::to_string(&file).expect("a model always serializes")
     }

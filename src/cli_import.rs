@@ -1,0 +1,159 @@
+//! `wetmodes import FE_MESH FE_MODES -o MODEL.json [options]`: an FE model's dry modes mapped
+//! onto the wetted panels, written as a wetmodes model.
+
+use std::path::PathBuf;
+
+use wetmodes::import::{self, ImportOptions, LengthUnit, MassUnit, ModeRange};
+
+#[derive(clap::Args)]
+pub struct ImportArgs {
+    /// The FE mesh: an Abaqus/CalculiX deck (.inp).
+    fe_mesh: PathBuf,
+    /// The FE modes: CalculiX results (.frd, ASCII, written with *NODE FILE, OUTPUT=2D and U).
+    fe_modes: PathBuf,
+    /// The model file to write (wetmodes-model JSON).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Height Z of the free surface, in the FE model's length unit.
+    #[arg(long, default_value_t = 0.0)]
+    free_surface_z: f64,
+    /// Fluid density in kg/m³.
+    #[arg(long, default_value_t = 1025.0)]
+    density: f64,
+    /// The element set whose shells are the wetted surface (with --panels: the shells the
+    /// panel nodes are projected onto).
+    #[arg(long)]
+    wetted: Option<String>,
+    /// A separate panel mesh (.inp shells), in the FE model's length unit.
+    #[arg(long)]
+    panels: Option<PathBuf>,
+    /// Modes below this frequency in Hz are rigid-body modes and skipped.
+    #[arg(long, default_value_t = 0.05)]
+    min_frequency_hz: f64,
+    /// Keep the modes below --min-frequency-hz.
+    #[arg(long)]
+    keep_rigid: bool,
+    /// Only the FE modes A to B (FE numbers), e.g. 7-20.
+    #[arg(long)]
+    modes: Option<ModeRange>,
+    /// The FE model's length unit.
+    #[arg(long, value_enum, default_value = "m")]
+    length_unit: LengthArg,
+    /// The FE model's mass unit.
+    #[arg(long, value_enum, default_value = "kg")]
+    mass_unit: MassArg,
+    /// Largest distance of a panel node from the FE surface, as a fraction of the size of the
+    /// FE element it lands on.
+    #[arg(long, default_value_t = 0.01)]
+    map_tolerance: f64,
+    /// A named point NAME=NODE (FE node id) whose displacements go into the model; repeatable.
+    #[arg(long = "point", value_parser = parse_point)]
+    points: Vec<(String, u64)>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LengthArg {
+    M,
+    Mm,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MassArg {
+    Kg,
+    T,
+}
+
+fn parse_point(text: &str) -> Result<(String, u64), String> {
+    let (name, node) = text
+        .split_once('=')
+        .ok_or_else(|| format!("\"{text}\" is not NAME=NODE"))?;
+    let node = node
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{text}\": the node \"{node}\" is not an FE node id"))?;
+    if name.trim().is_empty() {
+        return Err(format!("\"{text}\": the name is empty"));
+    }
+    Ok((name.trim().to_string(), node))
+}
+
+pub fn run(args: &ImportArgs) -> Result<(), String> {
+    let options = ImportOptions {
+        free_surface_z: args.free_surface_z,
+        density: args.density,
+        wetted: args.wetted.clone(),
+        panels: args.panels.clone(),
+        min_frequency_hz: args.min_frequency_hz,
+        keep_rigid: args.keep_rigid,
+        modes: args.modes,
+        length_unit: match args.length_unit {
+            LengthArg::M => LengthUnit::M,
+            LengthArg::Mm => LengthUnit::Mm,
+        },
+        mass_unit: match args.mass_unit {
+            MassArg::Kg => MassUnit::Kg,
+            MassArg::T => MassUnit::T,
+        },
+        map_tolerance: args.map_tolerance,
+        points: args.points.clone(),
+    };
+    let (model, s) =
+        import::import(&args.fe_mesh, &args.fe_modes, &options).map_err(|e| e.to_string())?;
+    std::fs::write(&args.output, model.to_json())
+        .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
+    println!(
+        "FE model   {} nodes, {} elements ({} shells); {} modes in {}{}",
+        s.fe_nodes,
+        s.fe_elements,
+        s.fe_shells,
+        s.fe_modes,
+        args.fe_modes.display(),
+        if s.other_steps > 0 {
+            format!(" ({} result blocks of other steps left out)", s.other_steps)
+        } else {
+            String::new()
+        }
+    );
+    println!(
+        "wetted     {} panels, {} nodes below z = {}; {} panels cut, {} dropped above; \
+         {} nodes merged, {} moved onto the waterline; displaced volume {:.6} m³",
+        s.panels,
+        s.panel_nodes,
+        args.free_surface_z,
+        s.cut,
+        s.dropped,
+        s.merged_nodes,
+        s.snapped_nodes,
+        s.volume
+    );
+    let list = |modes: &[(u32, f64)]| {
+        modes
+            .iter()
+            .map(|(n, f)| format!("{n} ({f:.3} Hz)"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!("modes      {} kept: {}", s.kept.len(), list(&s.kept));
+    if !s.skipped.is_empty() {
+        let skipped: Vec<String> = s
+            .skipped
+            .iter()
+            .map(|(n, f, why)| format!("{n} ({f:.3} Hz, {why})"))
+            .collect();
+        println!(
+            "           {} skipped: {}",
+            s.skipped.len(),
+            skipped.join(", ")
+        );
+    }
+    println!(
+        "mapping    distance to the FE surface: largest {:.3e} m, mean {:.3e} m",
+        s.max_distance, s.mean_distance
+    );
+    println!(
+        "time       {:.2} s; wrote {}",
+        s.elapsed_s,
+        args.output.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,61 @@
+//! Named points of the structure: the FE displacement (and rotation, where the FE results have
+//! it) of chosen FE nodes in every dry mode, for sensors and load points of the FMU.
+
+use serde::{Deserialize, Serialize};
+
+/// A named point: its position and, per dry mode, its displacement and optionally its rotation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Point {
+    /// A name unique among the model's points.
+    pub name: String,
+    /// Position [x, y, z] in m.
+    pub position: [f64; 3],
+    /// Displacement [ux, uy, uz] in m per unit principal coordinate, one per dry mode.
+    pub shape: Vec<[f64; 3]>,
+    /// Rotation [rx, ry, rz] in rad per unit principal coordinate, one per dry mode, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<Vec<[f64; 3]>>,
+}
+
+/// Checks the points against `modes` dry modes: names non-empty and unique, every number
+/// finite, one shape (and rotation) vector per mode.
+pub(super) fn validate(points: &[Point], modes: usize) -> Result<(), String> {
+    let mut names = std::collections::HashSet::new();
+    for (i, point) in points.iter().enumerate() {
+        let label = format!("point {i} (\"{}\")", point.name);
+        if point.name.trim().is_empty() {
+            return Err(format!("point {i} has an empty name"));
+        }
+        if !names.insert(point.name.as_str()) {
+            return Err(format!("two points are named \"{}\"", point.name));
+        }
+        if point.position.iter().any(|x| !x.is_finite()) {
+            return Err(format!(
+                "{label} has a non-finite position {:?}",
+                point.position
+            ));
+        }
+        let vectors = [
+            ("shape", Some(&point.shape)),
+            ("rotation", point.rotation.as_ref()),
+        ];
+        for (what, list) in vectors {
+            let Some(list) = list else { continue };
+            if list.len() != modes {
+                return Err(format!(
+                    "{label} has {} {what} vectors for {modes} modes",
+                    list.len()
+                ));
+            }
+            if let Some(r) = list.iter().position(|u| u.iter().any(|x| !x.is_finite())) {
+                return Err(format!(
+                    "{label} has a non-finite {what} {:?} in mode {}",
+                    list[r],
+                    r + 1
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,261 @@
+//! CalculiX end to end: a free–free closed box barge with transverse frames, written here, run
+//! through `ccx`, imported. Skips (with a message) when ccx is not installed.
+
+#[path = "common/barge.rs"]
+mod barge;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use barge::{Barge, dat_frequencies};
+use wetmodes::bem::{self, Options, Solver};
+use wetmodes::import::{self, ImportOptions, frd};
+use wetmodes::model::{DryMode, Fluid, Mesh, Model};
+use wetmodes::wet;
+
+/// 20 m × 4 m × 3 m, the free surface z = 0 on the node line k = 2, frames every 5 m.
+const BARGE: Barge = Barge {
+    length: 20.0,
+    breadth: 4.0,
+    depth: 3.0,
+    z_bottom: -2.0,
+    divisions: [20, 4, 3],
+    frame_every: 5,
+};
+const MODES: usize = 12;
+
+/// Writes the deck into a fresh directory and runs ccx on it; `None` when ccx is missing.
+fn run_ccx(tag: &str, barge: &Barge) -> Option<(PathBuf, barge::Deck)> {
+    if Command::new("ccx").arg("-v").output().is_err() {
+        eprintln!("SKIPPED: ccx (CalculiX) is not installed; apt-get install calculix-ccx");
+        return None;
+    }
+    let dir = std::env::temp_dir().join(format!("wetmodes-import-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let deck = barge.deck(MODES);
+    std::fs::write(dir.join("barge.inp"), &deck.text).unwrap();
+    let out = Command::new("ccx")
+        .args(["-i", "barge"])
+        .current_dir(&dir)
+        .env("OMP_NUM_THREADS", "1")
+        .output()
+        .expect("ccx runs");
+    assert!(
+        out.status.success() && dir.join("barge.frd").exists(),
+        "ccx failed: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    Some((dir, deck))
+}
+
+fn options() -> ImportOptions {
+    ImportOptions {
+        wetted: Some("hull".to_string()),
+        keep_rigid: true,
+        ..ImportOptions::default()
+    }
+}
+
+fn paths(dir: &Path) -> (PathBuf, PathBuf) {
+    (dir.join("barge.inp"), dir.join("barge.frd"))
+}
+
+#[test]
+fn frequencies_equal_the_dat_file_and_the_panels_that_are_the_fe_mesh_map_exactly() {
+    let Some((dir, deck)) = run_ccx("identity", &BARGE) else {
+        return;
+    };
+    let (inp, frd_path) = paths(&dir);
+    let (model, summary) = import::import(&inp, &frd_path, &options()).expect("import");
+
+    // Frequencies: the .dat prints 7 significant digits, the .frd 10 (elastic) or 6 (rigid,
+    // E12.5): they agree to the .dat's last digit.
+    let dat = dat_frequencies(&std::fs::read_to_string(dir.join("barge.dat")).unwrap());
+    assert_eq!(dat.len(), MODES);
+    assert_eq!(model.modes.len(), MODES);
+    for (mode, f) in model.modes.iter().zip(&dat) {
+        assert!(
+            (mode.frequency_hz - f).abs() <= 1e-6 * f.abs() + 1e-9,
+            "{}: .dat {f}",
+            mode.name
+        );
+    }
+    // Six rigid-body modes below 0.05 Hz, then elastic ones.
+    assert!(
+        dat[..6].iter().all(|&f| f < 0.05) && dat[6] > 1.0,
+        "{dat:?}"
+    );
+
+    // The panel nodes are FE nodes (z = 0 is a node line): the mapped shapes are the FE
+    // displacements, bit for bit, and the mapping distance is zero.
+    let fe = frd::read(&frd_path).unwrap();
+    assert_eq!(summary.max_distance, 0.0);
+    for (node, x) in model.mesh.nodes.iter().enumerate() {
+        let (&id, _) = deck
+            .nodes
+            .iter()
+            .find(|(_, p)| *p == x)
+            .unwrap_or_else(|| panic!("panel node {node} at {x:?} is no FE node"));
+        for (mode, fe_mode) in model.modes.iter().zip(&fe.modes) {
+            assert_eq!(mode.shape[node], fe_mode.displacement[&id], "node {id}");
+        }
+    }
+    // The hull below z = 0: bottom 20·4, sides 2·20·2, ends 2·4·2 panels; deck dropped.
+    assert_eq!(model.mesh.panels.len(), 80 + 80 + 16);
+    assert!((summary.volume - 20.0 * 4.0 * 2.0).abs() < 1e-12 * 160.0);
+
+    // Without --keep-rigid the six rigid-body modes are skipped and named in the summary.
+    let (elastic, summary) = import::import(
+        &inp,
+        &frd_path,
+        &ImportOptions {
+            keep_rigid: false,
+            ..options()
+        },
+    )
+    .unwrap();
+    assert_eq!(elastic.modes.len(), MODES - 6);
+    assert_eq!(summary.skipped.len(), 6);
+    assert!(
+        elastic.modes[0].name.starts_with("FE mode 7 ("),
+        "{}",
+        elastic.modes[0].name
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn wet_frequencies_equal_those_of_the_same_structure_given_as_json() {
+    let Some((dir, deck)) = run_ccx("json", &BARGE) else {
+        return;
+    };
+    let (inp, frd_path) = paths(&dir);
+    let opts = ImportOptions {
+        keep_rigid: false,
+        modes: Some("7-10".parse().unwrap()),
+        ..options()
+    };
+    let (imported, _) = import::import(&inp, &frd_path, &opts).expect("import");
+
+    // The same structure by hand: the hull's shells below z = 0 (numbered outward by the
+    // generator), the FE displacements at their nodes, as a JSON model file.
+    let fe = frd::read(&frd_path).unwrap();
+    let below: Vec<&[u64; 4]> = deck
+        .hull
+        .iter()
+        .map(|(_, q)| q)
+        .filter(|q| q.iter().all(|n| deck.nodes[n][2] <= 0.0))
+        .filter(|q| !q.iter().all(|n| deck.nodes[n][2] == 0.0))
+        .collect();
+    let mut ids: Vec<u64> = below.iter().flat_map(|q| q.iter().copied()).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let index = |id: u64| ids.binary_search(&id).unwrap();
+    let mesh = Mesh {
+        nodes: ids.iter().map(|id| deck.nodes[id]).collect(),
+        panels: below.iter().map(|q| q.map(index)).collect(),
+    };
+    let modes = fe.modes[6..10]
+        .iter()
+        .map(|m| DryMode {
+            name: format!("FE mode {} ({:.3} Hz)", m.number, m.frequency_hz),
+            frequency_hz: m.frequency_hz,
+            generalized_mass: 1.0,
+            shape: ids.iter().map(|id| m.displacement[id]).collect(),
+        })
+        .collect();
+    let by_hand = Model::new(
+        "by hand",
+        "barge".to_string(),
+        String::new(),
+        Fluid {
+            density: 1025.0,
+            free_surface_z: Some(0.0),
+        },
+        mesh,
+        modes,
+    )
+    .unwrap();
+    let by_hand = Model::from_json(&by_hand.to_json(), "by hand").unwrap();
+
+    let wet_hz = |model: &Model| {
+        let added = bem::generalized_added_mass(
+            model,
+            &Options {
+                solver: Solver::DenseLu,
+                progress: None,
+                use_symmetry: false,
+            },
+        )
+        .unwrap();
+        wet::analyze(
+            &model.generalized_masses(),
+            &model.generalized_stiffnesses(),
+            &added.matrix,
+        )
+        .unwrap()
+        .frequencies_hz
+    };
+    let (a, b) = (wet_hz(&imported), wet_hz(&by_hand));
+    // The two differ only in node and panel order: round-off.
+    for (fa, fb) in a.iter().zip(&b) {
+        assert!(
+            (fa - fb).abs() <= 1e-10 * fb,
+            "imported {a:?}, by hand {b:?}"
+        );
+    }
+    // Water lowers every frequency.
+    for (wet, dry) in a.iter().zip(&imported.modes) {
+        assert!(*wet < dry.frequency_hz);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_draught_between_node_lines_cuts_the_hull_and_maps_the_cut_nodes_from_their_edges() {
+    let Some((dir, deck)) = run_ccx("cut", &BARGE) else {
+        return;
+    };
+    let (inp, frd_path) = paths(&dir);
+    let z = -0.37;
+    let (model, summary) = import::import(
+        &inp,
+        &frd_path,
+        &ImportOptions {
+            free_surface_z: z,
+            ..options()
+        },
+    )
+    .expect("import");
+    assert!((summary.volume - 80.0 * (z + 2.0)).abs() <= 1e-10 * 80.0 * (z + 2.0));
+    // A waterline node on a vertical FE edge between nodes a (z = −1) and b (z = 0) takes the
+    // linear interpolation of their displacements.
+    let fe = frd::read(&frd_path).unwrap();
+    let t = (z + 1.0) / 1.0;
+    let mut waterline = 0;
+    for (node, x) in model.mesh.nodes.iter().enumerate() {
+        if x[2] != z {
+            assert!(x[2] < z, "node {node} above the free surface");
+            continue;
+        }
+        waterline += 1;
+        let below = [x[0], x[1], -1.0];
+        let above = [x[0], x[1], 0.0];
+        let id = |p: [f64; 3]| *deck.nodes.iter().find(|(_, q)| **q == p).unwrap().0;
+        let (a, b) = (id(below), id(above));
+        for (mode, fe_mode) in model.modes.iter().zip(&fe.modes) {
+            let (ua, ub) = (fe_mode.displacement[&a], fe_mode.displacement[&b]);
+            for k in 0..3 {
+                let expected = ua[k] + t * (ub[k] - ua[k]);
+                assert!(
+                    (mode.shape[node][k] - expected).abs() <= 1e-12 * (ua[k].abs() + ub[k].abs()),
+                    "node {node}"
+                );
+            }
+        }
+    }
+    // The waterline of the 20 × 4 grid: 2·(20 + 4) nodes.
+    assert_eq!(waterline, 48);
+    std::fs::remove_dir_all(&dir).ok();
+}
