@@ -44,6 +44,12 @@ fn flatten(path: &Path, depth: usize, out: &mut Vec<Line>) -> Result<(), ReadErr
         if trimmed.starts_with("**") || (trimmed.is_empty() && pending.is_none()) {
             continue;
         }
+        // A keyword line ends whatever went before it, even a data line with a trailing comma.
+        if trimmed.starts_with('*')
+            && let Some(line) = pending.take()
+        {
+            out.push(line);
+        }
         let line = match pending.take() {
             Some(mut first) => {
                 first.text.push(' ');

@@ -23,7 +23,10 @@ mod import;
 use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 
-pub use import::{ImportError, ImportOptions, LengthUnit, MassUnit, ModeRange, Summary, import};
+pub use import::{
+    ImportError, ImportOptions, LengthUnit, MassUnit, ModeRange, Summary, build, import, read_mesh,
+    read_modes,
+};
 
 /// Where an item was read: a file and a 1-based line.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -7,7 +7,7 @@ use std::fmt::Write;
 
 /// The barge: length along x from 0, breadth along y centred, depth along z from `z_bottom`,
 /// `divisions` = [nx, ny, nz] elements along each edge, a frame at every `frame_every`-th
-/// station (strictly inside).
+/// station (strictly inside; 0: no frames).
 pub struct Barge {
     pub length: f64,
     pub breadth: f64,
@@ -75,7 +75,11 @@ impl Barge {
             }
         }
         let mut frames = Vec::new();
-        for station in (self.frame_every..n[0]).step_by(self.frame_every.max(1)) {
+        let stations = match self.frame_every {
+            0 => Vec::new(),
+            every => (every..n[0]).step_by(every).collect(),
+        };
+        for station in stations {
             for j in 0..n[1] {
                 for k in 0..n[2] {
                     let quad = [
