@@ -84,6 +84,15 @@ fn flatten(path: &Path, depth: usize, out: &mut Vec<Line>) -> Result<(), ReadErr
                 });
             }
             let included = resolve(path, &input);
+            if let Err(error) = std::fs::metadata(&included) {
+                return Err(ReadError::Syntax {
+                    at: line.at.clone(),
+                    what: format!(
+                        "cannot read the included file {}: {error}",
+                        included.display()
+                    ),
+                });
+            }
             flatten(&included, depth + 1, out)?;
             continue;
         }
