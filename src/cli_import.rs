@@ -15,7 +15,7 @@ pub struct ImportArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// Height Z of the free surface, in the FE model's length unit.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     free_surface_z: f64,
     /// Fluid density in kg/m³.
     #[arg(long, default_value_t = 1025.0)]

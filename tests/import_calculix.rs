@@ -259,3 +259,83 @@ fn a_draught_between_node_lines_cuts_the_hull_and_maps_the_cut_nodes_from_their_
     assert_eq!(waterline, 48);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_same_barge_in_mm_and_t_imports_to_the_same_model_in_si() {
+    // The deck in the mm–t–s system (E in N/mm², ρ in t/mm³, plates in mm).
+    let mm = Barge {
+        length: 20_000.0,
+        breadth: 4_000.0,
+        depth: 3_000.0,
+        z_bottom: -2_000.0,
+        ..BARGE
+    };
+    let Some((si_dir, _)) = run_ccx("si", &BARGE) else {
+        return;
+    };
+    let deck = mm.deck(MODES).text;
+    let deck = deck
+        .replace("2.1e11, 0.3", "2.1e5, 0.3")
+        .replace("\n7850.\n", "\n7.85e-9\n")
+        .replace("\n0.02\n", "\n20.\n");
+    let mm_dir = std::env::temp_dir().join(format!("wetmodes-import-mm-{}", std::process::id()));
+    std::fs::create_dir_all(&mm_dir).unwrap();
+    std::fs::write(mm_dir.join("barge.inp"), deck).unwrap();
+    let status = Command::new("ccx")
+        .args(["-i", "barge"])
+        .current_dir(&mm_dir)
+        .env("OMP_NUM_THREADS", "1")
+        .output()
+        .unwrap()
+        .status;
+    assert!(status.success());
+    let modes = Some("7-10".parse().unwrap());
+    let (si_inp, si_frd) = paths(&si_dir);
+    let (si, _) = import::import(&si_inp, &si_frd, &ImportOptions { modes, ..options() }).unwrap();
+    let (mm_inp, mm_frd) = paths(&mm_dir);
+    let (from_mm, summary) = import::import(
+        &mm_inp,
+        &mm_frd,
+        &ImportOptions {
+            modes,
+            length_unit: import::LengthUnit::Mm,
+            mass_unit: import::MassUnit::T,
+            ..options()
+        },
+    )
+    .unwrap();
+    assert!((summary.volume - 160.0).abs() < 1e-9);
+    assert_eq!(from_mm.mesh.panels, si.mesh.panels);
+    for (a, b) in from_mm.mesh.nodes.iter().zip(&si.mesh.nodes) {
+        for k in 0..3 {
+            assert!((a[k] - b[k]).abs() < 1e-12 * 20.0);
+        }
+    }
+    // φᵀMφ = 1 t·mm² = 1e-3 kg·m²; the same physical modes, so the same wet frequencies. The
+    // .frd keeps 6 digits of each displacement and 10 of each frequency: agreement to 1e-5.
+    let wet_hz = |model: &Model| {
+        let added = bem::generalized_added_mass(model, &Options::default()).unwrap();
+        wet::analyze(
+            &model.generalized_masses(),
+            &model.generalized_stiffnesses(),
+            &added.matrix,
+        )
+        .unwrap()
+        .frequencies_hz
+    };
+    for mode in &from_mm.modes {
+        assert!((mode.generalized_mass - 1e-3).abs() < 1e-18);
+    }
+    let (a, b) = (wet_hz(&from_mm), wet_hz(&si));
+    eprintln!("wet Hz from mm–t {a:?}, from m–kg {b:?}");
+    for (fa, fb) in a.iter().zip(&b) {
+        assert!((fa - fb).abs() <= 1e-5 * fb, "{a:?} vs {b:?}");
+    }
+    assert!(
+        from_mm
+            .description
+            .contains("mm and t converted to m and kg")
+    );
+    std::fs::remove_dir_all(&si_dir).ok();
+    std::fs::remove_dir_all(&mm_dir).ok();
+}

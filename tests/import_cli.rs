@@ -1,0 +1,110 @@
+//! `wetmodes import` end to end on the checked-in CalculiX model: the summary, the model file
+//! with its named points, and `wetmodes analyze` on it; bad input on stderr.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use wetmodes::model::Model;
+
+fn data(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn temp(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("wetmodes-import-cli-{}-{name}", std::process::id()))
+}
+
+fn wetmodes(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn import_prints_its_summary_and_writes_a_model_that_analyze_reads() {
+    let out = temp("barge.json");
+    let output = wetmodes(&[
+        "import",
+        &data("small_barge.inp"),
+        &data("small_barge.frd"),
+        "-o",
+        out.to_str().unwrap(),
+        "--wetted",
+        "HULL",
+        "--free-surface-z",
+        "-0.2",
+        "--modes",
+        "7-9",
+        "--point",
+        "bow=4",
+        "--point",
+        "keel=1",
+    ]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    for part in [
+        "FE model   96 nodes, 98 elements (98 shells); 10 modes",
+        "panels cut",
+        "displaced volume 12.800000 m³",
+        "3 kept: 7 (60.252 Hz), 8 (83.350 Hz), 9 (103.353 Hz)",
+        "7 skipped:",
+        "outside --modes",
+        "largest 0.000e0 m",
+        "time ",
+    ] {
+        assert!(stdout.contains(part), "\"{part}\" not in:\n{stdout}");
+    }
+    let model = Model::from_file(&out).unwrap();
+    assert_eq!(model.modes[0].name, "FE mode 7 (60.252 Hz)");
+    assert_eq!(model.fluid.free_surface_z, Some(-0.2));
+    assert_eq!(model.points.len(), 2);
+    assert_eq!(model.points[0].name, "bow");
+    assert_eq!(model.points[0].shape.len(), 3);
+    assert_eq!(model.points[0].rotation, None);
+    assert!(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .contains("\"points\":[{\"name\":\"bow\"")
+    );
+
+    let analyzed = wetmodes(&["analyze", out.to_str().unwrap()]);
+    assert!(
+        analyzed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&analyzed.stderr)
+    );
+    assert!(String::from_utf8_lossy(&analyzed.stdout).contains("FE mode 7 (60.252 Hz)"));
+    std::fs::remove_file(&out).ok();
+}
+
+#[test]
+fn bad_input_is_an_error_on_stderr() {
+    let out = temp("bad.json");
+    let output = wetmodes(&[
+        "import",
+        &data("small_barge.inp"),
+        &data("small_barge.frd"),
+        "-o",
+        out.to_str().unwrap(),
+        "--wetted",
+        "DECKS",
+    ]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("no element set \"DECKS\""), "{stderr}");
+    assert!(!out.exists());
+    let output = wetmodes(&[
+        "import", "a.inp", "b.frd", "-o", "c.json", "--point", "nonode",
+    ]);
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("is not NAME=NODE"));
+}
