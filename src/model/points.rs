@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::error::Invalid;
+
 /// A named point: its position and, per dry mode, its displacement and optionally its rotation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -20,40 +22,43 @@ pub struct Point {
 
 /// Checks the points against `modes` dry modes: names non-empty and unique, every number
 /// finite, one shape (and rotation) vector per mode.
-pub(super) fn validate(points: &[Point], modes: usize) -> Result<(), String> {
+pub(super) fn validate(points: &[Point], modes: usize) -> Result<(), Invalid> {
     let mut names = std::collections::HashSet::new();
     for (i, point) in points.iter().enumerate() {
-        let label = format!("point {i} (\"{}\")", point.name);
+        let name = || point.name.clone();
         if point.name.trim().is_empty() {
-            return Err(format!("point {i} has an empty name"));
+            return Err(Invalid::EmptyPointName { point: i });
         }
         if !names.insert(point.name.as_str()) {
-            return Err(format!("two points are named \"{}\"", point.name));
+            return Err(Invalid::DuplicatePointName { name: name() });
         }
         if point.position.iter().any(|x| !x.is_finite()) {
-            return Err(format!(
-                "{label} has a non-finite position {:?}",
-                point.position
-            ));
+            return Err(Invalid::NonFinitePoint {
+                point: i,
+                name: name(),
+                position: point.position,
+            });
         }
-        let vectors = [
-            ("shape", Some(&point.shape)),
-            ("rotation", point.rotation.as_ref()),
-        ];
+        let vectors = [("shape", Some(&point.shape)), ("rotation", point.rotation.as_ref())];
         for (what, list) in vectors {
             let Some(list) = list else { continue };
             if list.len() != modes {
-                return Err(format!(
-                    "{label} has {} {what} vectors for {modes} modes",
-                    list.len()
-                ));
+                return Err(Invalid::PointVectorCount {
+                    point: i,
+                    name: name(),
+                    what,
+                    vectors: list.len(),
+                    modes,
+                });
             }
             if let Some(r) = list.iter().position(|u| u.iter().any(|x| !x.is_finite())) {
-                return Err(format!(
-                    "{label} has a non-finite {what} {:?} in mode {}",
-                    list[r],
-                    r + 1
-                ));
+                return Err(Invalid::NonFinitePointVector {
+                    point: i,
+                    name: name(),
+                    what,
+                    mode: r + 1,
+                    value: list[r],
+                });
             }
         }
     }

@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use anyhow::Context;
+
 use wetmodes::import::{self, ImportOptions, LengthUnit, MassUnit, ModeRange};
 
 #[derive(clap::Args)]
@@ -77,7 +79,7 @@ fn parse_point(text: &str) -> Result<(String, u64), String> {
     Ok((name.trim().to_string(), node))
 }
 
-pub fn run(args: &ImportArgs) -> Result<(), String> {
+pub fn run(args: &ImportArgs) -> anyhow::Result<()> {
     let options = ImportOptions {
         free_surface_z: args.free_surface_z,
         density: args.density,
@@ -97,10 +99,9 @@ pub fn run(args: &ImportArgs) -> Result<(), String> {
         map_tolerance: args.map_tolerance,
         points: args.points.clone(),
     };
-    let (model, s) =
-        import::import(&args.fe_mesh, &args.fe_modes, &options).map_err(|e| e.to_string())?;
+    let (model, s) = import::import(&args.fe_mesh, &args.fe_modes, &options)?;
     std::fs::write(&args.output, model.to_json())
-        .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
+        .with_context(|| format!("{}: cannot write", args.output.display()))?;
     println!(
         "FE model   {} nodes, {} elements ({} shells); {} modes in {}{}",
         s.fe_nodes,
