@@ -22,25 +22,38 @@ fn point(name: &str, shape: Vec<[f64; 3]>, rotation: Option<Vec<[f64; 3]>>) -> P
 
 #[test]
 fn points_round_trip_and_are_optional() {
-    let p = point("bow", vec![[0.0, 0.0, 1.0], [0.1, 0.0, 0.0]], Some(vec![[0.0; 3]; 2]));
+    let p = point(
+        "bow",
+        vec![[0.0, 0.0, 1.0], [0.1, 0.0, 0.0]],
+        Some(vec![[0.0; 3]; 2]),
+    );
     let model = model_with(vec![p.clone()]).unwrap();
     assert_eq!(model.points, vec![p]);
     let again = Model::from_json(&model.to_json(), "again").unwrap();
     assert_eq!(again.points, model.points);
     let none = model_with(Vec::new()).unwrap();
-    assert!(!none.to_json().contains("points"), "an empty list is not written");
+    assert!(
+        !none.to_json().contains("points"),
+        "an empty list is not written"
+    );
 }
 
 #[test]
 fn bad_points_are_refused_with_the_point_named() {
     let two = vec![[0.0; 3]; 2];
     for (points, expected) in [
-        (vec![point(" ", two.clone(), None)], "point 0 has an empty name"),
+        (
+            vec![point(" ", two.clone(), None)],
+            "point 0 has an empty name",
+        ),
         (
             vec![point("a", two.clone(), None), point("a", two.clone(), None)],
             "two points are named \"a\"",
         ),
-        (vec![point("a", vec![[0.0; 3]], None)], "point 0 (\"a\") has 1 shape vectors for 2 modes"),
+        (
+            vec![point("a", vec![[0.0; 3]], None)],
+            "point 0 (\"a\") has 1 shape vectors for 2 modes",
+        ),
         (
             vec![point("a", two.clone(), Some(vec![[0.0; 3]; 3]))],
             "has 3 rotation vectors for 2 modes",
@@ -53,6 +66,12 @@ fn bad_points_are_refused_with_the_point_named() {
     // JSON has no NaN: a model built in code.
     let model = model_with(Vec::new()).unwrap();
     let nan = point("a", vec![[0.0; 3], [f64::NAN, 0.0, 0.0]], None);
-    let message = model.with_points("built", vec![nan]).unwrap_err().to_string();
-    assert!(message.contains("point 0 (\"a\") has a non-finite shape [NaN, 0.0, 0.0] in mode 2"), "{message}");
+    let message = model
+        .with_points("built", vec![nan])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("point 0 (\"a\") has a non-finite shape [NaN, 0.0, 0.0] in mode 2"),
+        "{message}"
+    );
 }

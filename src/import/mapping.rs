@@ -38,9 +38,9 @@ impl Target {
     pub fn position(&self, xi: [f64; 2]) -> [f64; 3] {
         let (n, count) = shape_functions(self.shape, xi);
         let mut x = [0.0; 3];
-        for i in 0..count {
-            for (k, xk) in x.iter_mut().enumerate() {
-                *xk += n[i] * self.nodes[i][k];
+        for (ni, node) in n[..count].iter().zip(&self.nodes) {
+            for (xk, nk) in x.iter_mut().zip(node) {
+                *xk += ni * nk;
             }
         }
         x

@@ -18,12 +18,12 @@ pub mod inp;
 pub mod mapping;
 pub mod surface;
 
-mod import;
+mod pipeline;
 
 use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 
-pub use import::{
+pub use pipeline::{
     ImportError, ImportOptions, LengthUnit, MassUnit, ModeRange, Summary, build, import, read_mesh,
     read_modes,
 };

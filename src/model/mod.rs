@@ -113,9 +113,9 @@ impl Model {
         validate::validate(self)
             .and_then(|()| points::validate(&self.points, self.modes.len()))
             .map_err(|invalid| ModelError {
-            origin: source.to_string(),
-            kind: invalid.into(),
-        })
+                origin: source.to_string(),
+                kind: invalid.into(),
+            })
     }
 
     /// Parses and validates a model from JSON text. `source` names it in error messages.

@@ -39,7 +39,10 @@ pub(super) fn validate(points: &[Point], modes: usize) -> Result<(), Invalid> {
                 position: point.position,
             });
         }
-        let vectors = [("shape", Some(&point.shape)), ("rotation", point.rotation.as_ref())];
+        let vectors = [
+            ("shape", Some(&point.shape)),
+            ("rotation", point.rotation.as_ref()),
+        ];
         for (what, list) in vectors {
             let Some(list) = list else { continue };
             if list.len() != modes {

@@ -196,7 +196,7 @@ pub enum ImportError {
         file: String,
         what: String,
         #[source]
-        source: SurfaceError,
+        source: Box<SurfaceError>,
     },
     #[error(
         "{file}: none of the {count} nodes of FE mode {mode} is a node of {mesh}: the results \
@@ -398,7 +398,7 @@ pub fn build(
     let wetted = wetted.map_err(|source| ImportError::Surface {
         file: surface_file,
         what: what.clone(),
-        source,
+        source: Box::new(source),
     })?;
 
     // The modes to keep.
@@ -497,8 +497,7 @@ pub fn build(
         let (n, count) = super::mapping::shape_functions(shape, projection.xi);
         for (mode, shape_out) in kept.iter().zip(shapes.iter_mut()) {
             let mut u = [0.0; 3];
-            for i in 0..count {
-                let id = element.nodes[i];
+            for (&ni, &id) in n[..count].iter().zip(&element.nodes) {
                 let ui = mode
                     .displacement
                     .get(&id)
@@ -513,8 +512,8 @@ pub fn build(
                             ""
                         },
                     })?;
-                for k in 0..3 {
-                    u[k] += n[i] * ui[k];
+                for (uk, uik) in u.iter_mut().zip(ui) {
+                    *uk += ni * uik;
                 }
             }
             shape_out.push(u.map(|x| x * length));
