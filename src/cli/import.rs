@@ -9,9 +9,10 @@ use wetmodes::import::{self, ImportOptions, LengthUnit, MassUnit, ModeRange};
 
 #[derive(clap::Args)]
 pub struct ImportArgs {
-    /// The FE mesh: an Abaqus/CalculiX deck (.inp).
+    /// The FE mesh: an Abaqus/CalculiX deck (.inp) or Nastran bulk data (.bdf, .dat, .nas).
     fe_mesh: PathBuf,
-    /// The FE modes: CalculiX results (.frd, ASCII, written with *NODE FILE, OUTPUT=2D and U).
+    /// The FE modes: CalculiX results (.frd, ASCII, written with *NODE FILE, OUTPUT=2D and U) or
+    /// a Nastran punch file (.pch, DISPLACEMENT(PUNCH) = ALL).
     fe_modes: PathBuf,
     /// The model file to write (wetmodes-model JSON).
     #[arg(short, long)]
@@ -22,11 +23,11 @@ pub struct ImportArgs {
     /// Fluid density in kg/m³.
     #[arg(long, default_value_t = 1025.0)]
     density: f64,
-    /// The element set whose shells are the wetted surface (with --panels: the shells the
-    /// panel nodes are projected onto).
+    /// The element set whose shells are the wetted surface (an ELSET, or a Nastran property id;
+    /// with --panels: the shells the panel nodes are projected onto).
     #[arg(long)]
     wetted: Option<String>,
-    /// A separate panel mesh (.inp shells), in the FE model's length unit.
+    /// A separate panel mesh (.inp or Nastran shells), in the FE model's length unit.
     #[arg(long)]
     panels: Option<PathBuf>,
     /// Modes below this frequency in Hz are rigid-body modes and skipped.

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::mapping::{FeSurface, Target};
+use super::nastran::Frames;
 use super::surface::{self, SourcePanel, SurfaceError};
-use super::{ElementKind, FeElement, FeMesh, FeModes, ReadError, frd, inp};
+use super::{ElementKind, FeElement, FeMesh, FeModes, ReadError, frd, inp, nastran, punch};
 use crate::model::{DryMode, Fluid, Mesh, Model, ModelError, Point};
 
 /// The length unit of the FE model.
@@ -252,24 +253,28 @@ pub enum ImportError {
     Model(#[from] ModelError),
 }
 
-/// Reads an FE mesh, by its extension: `.inp` (Abaqus/CalculiX).
-pub fn read_mesh(path: &Path) -> Result<FeMesh, ImportError> {
+/// Reads an FE mesh, by its extension: `.inp` (Abaqus/CalculiX), `.bdf`, `.dat`, `.nas`,
+/// `.blk` (Nastran bulk data). The frames rotate displacements given in the grids' CD systems to
+/// the basic system (empty for `.inp`).
+pub fn read_mesh(path: &Path) -> Result<(FeMesh, Frames), ImportError> {
     match extension(path).as_str() {
-        "inp" => Ok(inp::read(path)?),
+        "inp" => Ok((inp::read(path)?, Frames::default())),
+        "bdf" | "dat" | "nas" | "blk" => Ok(nastran::read(path)?),
         _ => Err(ImportError::UnknownFormat {
             file: path.display().to_string(),
-            expected: "an Abaqus/CalculiX deck .inp",
+            expected: "an Abaqus/CalculiX deck .inp or Nastran bulk data .bdf, .dat, .nas, .blk",
         }),
     }
 }
 
-/// Reads FE modes, by extension: `.frd` (CalculiX results, ASCII).
+/// Reads FE modes, by extension: `.frd` (CalculiX results, ASCII), `.pch` (Nastran punch).
 pub fn read_modes(path: &Path) -> Result<FeModes, ImportError> {
     match extension(path).as_str() {
         "frd" => Ok(frd::read(path)?),
+        "pch" | "punch" => Ok(punch::read(path)?),
         _ => Err(ImportError::UnknownFormat {
             file: path.display().to_string(),
-            expected: "CalculiX results .frd",
+            expected: "CalculiX results .frd or a Nastran punch file .pch",
         }),
     }
 }
@@ -289,8 +294,9 @@ pub fn import(
     options: &ImportOptions,
 ) -> Result<(Model, Summary), ImportError> {
     let start = Instant::now();
-    let fe = read_mesh(mesh_path)?;
-    let fe_modes = read_modes(modes_path)?;
+    let (fe, frames) = read_mesh(mesh_path)?;
+    let mut fe_modes = read_modes(modes_path)?;
+    frames.to_basic(&mut fe_modes);
     let (model, mut summary) = build(&fe, &fe_modes, options)?;
     summary.elapsed_s = start.elapsed().as_secs_f64();
     Ok((model, summary))
@@ -376,7 +382,7 @@ pub fn build(
     };
     let (wetted, surface_file, what) = match &options.panels {
         Some(path) => {
-            let panels = read_mesh(path)?;
+            let (panels, _) = read_mesh(path)?;
             let shells: Vec<&FeElement> = panels.shells().collect();
             (
                 surface::wetted_surface(&source_panels(&panels, &shells), z),
