@@ -290,13 +290,13 @@ fn unknown_sets_formats_points_and_mode_ranges() {
     assert_contains(&message, &["no element set \"KEEL\"", "FRAMES, HULL"]);
 
     let message = import::import(
-        &data("small_barge.dat"),
+        Path::new("model.txt"),
         &data("small_barge.frd"),
         &wetted("HULL"),
     )
     .unwrap_err()
     .to_string();
-    assert_contains(&message, &["small_barge.dat", "unknown file type"]);
+    assert_contains(&message, &["model.txt", "unknown file type"]);
 
     let message = barge_error(
         "point",
