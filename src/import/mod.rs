@@ -15,6 +15,7 @@
 //! of other steps) is counted in the [`Summary`].
 
 pub mod frd;
+pub mod gdf;
 pub mod inp;
 pub mod mapping;
 pub mod nastran;
