@@ -27,7 +27,8 @@ pub struct ImportArgs {
     /// with --panels: the shells the panel nodes are projected onto).
     #[arg(long)]
     wetted: Option<String>,
-    /// A separate panel mesh (.inp or Nastran shells), in the FE model's length unit.
+    /// A separate panel mesh (.inp or Nastran shells, or a WAMIT .gdf), in the FE model's length
+    /// unit.
     #[arg(long)]
     panels: Option<PathBuf>,
     /// Modes below this frequency in Hz are rigid-body modes and skipped.
