@@ -23,12 +23,13 @@ pub struct ImportArgs {
     /// Fluid density in kg/m³.
     #[arg(long, default_value_t = 1025.0)]
     density: f64,
-    /// The element set whose shells are the wetted surface (an ELSET, or a Nastran property id;
-    /// with --panels: the shells the panel nodes are projected onto).
+    /// The element set whose shells are the wetted surface (an ELSET, a Nastran property id, or
+    /// a Gmsh physical group's name or tag; with --panels: the shells the panel nodes are
+    /// projected onto).
     #[arg(long)]
     wetted: Option<String>,
-    /// A separate panel mesh (.inp or Nastran shells, or a WAMIT .gdf), in the FE model's length
-    /// unit.
+    /// A separate panel mesh (.inp or Nastran shells, a WAMIT .gdf or a Gmsh .msh), in the FE
+    /// model's length unit.
     #[arg(long)]
     panels: Option<PathBuf>,
     /// Modes below this frequency in Hz are rigid-body modes and skipped.

@@ -2,7 +2,8 @@
 //!
 //! The flow is one way and has no FMI in it:
 //! readers ([`inp`] for Abaqus/CalculiX decks, [`frd`] for CalculiX results, [`nastran`] for
-//! Nastran bulk data, [`punch`] for Nastran eigenvectors) → an [`FeMesh`] and
+//! Nastran bulk data, [`punch`] for Nastran eigenvectors, [`gdf`] and [`gmsh`] for panel
+//! meshes) → an [`FeMesh`] and
 //! [`FeModes`] in the FE model's own units and numbering → the wetted surface ([`surface`]: the
 //! shells of a named set, or a separate panel mesh, cut at the free surface, merged, oriented
 //! and checked for closure) → the mode mapping ([`mapping`]: every panel node projected onto the
@@ -16,6 +17,7 @@
 
 pub mod frd;
 pub mod gdf;
+pub mod gmsh;
 pub mod inp;
 pub mod mapping;
 pub mod nastran;

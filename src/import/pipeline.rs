@@ -7,7 +7,9 @@ use std::time::Instant;
 use super::mapping::{FeSurface, Target};
 use super::nastran::Frames;
 use super::surface::{self, SourcePanel, SurfaceError};
-use super::{ElementKind, FeElement, FeMesh, FeModes, ReadError, frd, gdf, inp, nastran, punch};
+use super::{
+    ElementKind, FeElement, FeMesh, FeModes, ReadError, frd, gdf, gmsh, inp, nastran, punch,
+};
 use crate::model::{DryMode, Fluid, Mesh, Model, ModelError, Point};
 
 /// The length unit of the FE model.
@@ -254,17 +256,19 @@ pub enum ImportError {
 }
 
 /// Reads an FE mesh, by its extension: `.inp` (Abaqus/CalculiX), `.bdf`, `.dat`, `.nas`,
-/// `.blk` (Nastran bulk data), `.gdf` (a WAMIT panel mesh, for `--panels`). The frames rotate displacements given in the grids' CD systems to
-/// the basic system (empty for `.inp`).
+/// `.blk` (Nastran bulk data), `.gdf` (a WAMIT panel mesh, for `--panels`), `.msh` (Gmsh 4.1
+/// or 2.2 ASCII). The frames rotate displacements given in the grids' CD systems to the basic
+/// system (empty but for Nastran).
 pub fn read_mesh(path: &Path) -> Result<(FeMesh, Frames), ImportError> {
     match extension(path).as_str() {
         "inp" => Ok((inp::read(path)?, Frames::default())),
         "bdf" | "dat" | "nas" | "blk" => Ok(nastran::read(path)?),
         "gdf" => Ok((gdf::read(path)?, Frames::default())),
+        "msh" => Ok((gmsh::read(path)?, Frames::default())),
         _ => Err(ImportError::UnknownFormat {
             file: path.display().to_string(),
-            expected: "an Abaqus/CalculiX deck .inp, Nastran bulk data .bdf, .dat, .nas, .blk or a \
-                       WAMIT panel mesh .gdf",
+            expected: "an Abaqus/CalculiX deck .inp, Nastran bulk data .bdf, .dat, .nas, .blk, a \
+                       WAMIT panel mesh .gdf or a Gmsh mesh .msh",
         }),
     }
 }
