@@ -108,3 +108,68 @@ fn bad_input_is_an_error_on_stderr() {
     assert!(!output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("is not NAME=NODE"));
 }
+
+#[test]
+fn a_gmsh_panel_mesh_of_the_hull_gives_the_same_model_as_the_hull_set() {
+    // The HULL shells of the checked-in deck written as Gmsh 2.2, given with --panels: the
+    // panel nodes are the FE nodes, so the mapping is the identity and the model is the one
+    // the set itself gives.
+    let fe = wetmodes::import::inp::read(Path::new(&data("small_barge.inp"))).unwrap();
+    let hull = &fe.element_sets["HULL"];
+    let mut msh = String::from("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
+    msh += &format!("$Nodes\n{}\n", fe.node_ids.len());
+    for (id, x) in fe.node_ids.iter().zip(&fe.positions) {
+        msh += &format!("{id} {:?} {:?} {:?}\n", x[0], x[1], x[2]);
+    }
+    msh += &format!("$EndNodes\n$Elements\n{}\n", hull.len());
+    for &id in hull {
+        let nodes: Vec<String> = fe
+            .element(id)
+            .unwrap()
+            .nodes
+            .iter()
+            .map(|n| n.to_string())
+            .collect();
+        msh += &format!("{id} 3 2 1 1 {}\n", nodes.join(" "));
+    }
+    msh += "$EndElements\n";
+    let panels = temp("hull.msh");
+    std::fs::write(&panels, msh).unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = temp(name);
+        let mut args = vec![
+            "import".to_string(),
+            data("small_barge.inp"),
+            data("small_barge.frd"),
+            "-o".to_string(),
+            out.display().to_string(),
+            "--wetted".to_string(),
+            "HULL".to_string(),
+            "--free-surface-z".to_string(),
+            "-0.2".to_string(),
+        ];
+        args.extend(extra.iter().map(|s| s.to_string()));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let output = wetmodes(&args);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&output.stdout).to_string();
+        assert!(stdout.contains("largest 0.000e0 m"), "{stdout}");
+        let model = Model::from_file(&out).unwrap();
+        std::fs::remove_file(&out).ok();
+        model
+    };
+    let by_set = run("set.json", &[]);
+    let by_msh = run("msh.json", &["--panels", panels.to_str().unwrap()]);
+    std::fs::remove_file(&panels).ok();
+    assert_eq!(by_msh.mesh.panels.len(), by_set.mesh.panels.len());
+    assert_eq!(by_msh.mesh.nodes, by_set.mesh.nodes);
+    assert_eq!(by_msh.mesh.panels, by_set.mesh.panels);
+    assert_eq!(by_msh.modes.len(), by_set.modes.len());
+    for (a, b) in by_msh.modes.iter().zip(&by_set.modes) {
+        assert_eq!(a.shape, b.shape, "{}", a.name);
+    }
+}
