@@ -47,6 +47,8 @@ pub mod hydrostatics;
 #[forbid(unsafe_code)]
 mod linalg;
 #[forbid(unsafe_code)]
+pub mod import;
+#[forbid(unsafe_code)]
 pub mod model;
 #[forbid(unsafe_code)]
 pub mod packaging;

@@ -1,7 +1,9 @@
 //! The README and docs/ cannot rot: every command in their ```sh blocks is either run here (the
 //! `wetmodes …` lines, in order, in a scratch folder, so that a later command reads what an
-//! earlier one wrote) or is a line of a script that CI runs (`cargo …`), or names a script in
-//! build/ that parses (`bash -n`); the README's library snippet is the crate's doctest, which
+//! earlier one wrote; `cp tests/data/…` copies the checked-in file there; `ccx -i NAME` runs
+//! CalculiX there, or, where ccx is not installed, puts the checked-in result of the same deck,
+//! tests/data/small_barge.frd, in its place) or is a line of a script that CI runs (`cargo …`), or
+//! names a script in build/ that parses (`bash -n`); the README's library snippet is the crate's doctest, which
 //! `cargo test` compiles; and every relative link points at a file that exists.
 
 use std::path::{Path, PathBuf};
@@ -97,6 +99,12 @@ fn every_documented_command_runs_or_is_a_scripted_one() {
                         String::from_utf8_lossy(&out.stderr)
                     );
                     ran += 1;
+                } else if words[0] == "cp" && words.len() == 3 && words[1].starts_with("tests/data/")
+                {
+                    std::fs::copy(root().join(words[1]), scratch.join(words[2]))
+                        .unwrap_or_else(|e| panic!("{place}: {e}"));
+                } else if words[0] == "ccx" && words.len() == 3 && words[1] == "-i" {
+                    run_calculix(&scratch, words[2], &place);
                 } else if words[0].starts_with("build/") && words[0].ends_with(".sh") {
                     let script = root().join(words[0]);
                     assert!(script.is_file(), "{place}: no such script");
@@ -117,6 +125,31 @@ fn every_documented_command_runs_or_is_a_scripted_one() {
         }
     }
     assert!(ran >= 4, "only {ran} wetmodes commands found in the docs");
+}
+
+/// Runs `ccx -i job` in `dir`. Without CalculiX the only deck the docs use, the tests' small
+/// barge, has its ccx result checked in: that file stands in for the run (and says so).
+fn run_calculix(dir: &Path, job: &str, place: &str) {
+    let deck = std::fs::read_to_string(dir.join(format!("{job}.inp")))
+        .unwrap_or_else(|e| panic!("{place}: {e}"));
+    match Command::new("ccx").arg("-i").arg(job).current_dir(dir).output() {
+        Ok(out) => assert!(
+            out.status.success() && dir.join(format!("{job}.frd")).is_file(),
+            "{place} failed: {}",
+            String::from_utf8_lossy(&out.stdout)
+        ),
+        Err(_) => {
+            let checked_in = std::fs::read_to_string(root().join("tests/data/small_barge.inp"))
+                .unwrap();
+            assert_eq!(deck, checked_in, "{place}: no ccx, and no checked-in result of this deck");
+            eprintln!("{place}: ccx is not installed; using tests/data/small_barge.frd");
+            std::fs::copy(
+                root().join("tests/data/small_barge.frd"),
+                dir.join(format!("{job}.frd")),
+            )
+            .unwrap();
+        }
+    }
 }
 
 #[test]

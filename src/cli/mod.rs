@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 mod analyze;
 mod example;
 mod fmu;
+mod import;
 mod model;
 mod paper_tables;
 
@@ -60,6 +61,8 @@ enum Command {
         #[command(subcommand)]
         command: model::ModelCommand,
     },
+    /// Import an FE model's dry modes onto the wetted panels as a model file.
+    Import(Box<import::ImportArgs>),
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -94,6 +97,7 @@ pub fn main() -> ExitCode {
         } => paper_tables::run(mesh, flexible_only),
         Command::Fmu(args) => fmu::run(&args),
         Command::Model { command } => model::run(command),
+        Command::Import(args) => import::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -343,4 +343,32 @@ pub enum Invalid {
          give it for all modes after adding them, or use hydrostatics: true"
     )]
     GivenHydrostaticsForNewModes,
+    #[error("point {point} has an empty name")]
+    EmptyPointName { point: usize },
+    #[error("two points are named \"{name}\"")]
+    DuplicatePointName { name: String },
+    #[error("point {point} (\"{name}\") has a non-finite position {position:?}")]
+    NonFinitePoint {
+        point: usize,
+        name: String,
+        position: [f64; 3],
+    },
+    /// `what` is "shape" or "rotation".
+    #[error("point {point} (\"{name}\") has {vectors} {what} vectors for {modes} modes")]
+    PointVectorCount {
+        point: usize,
+        name: String,
+        what: &'static str,
+        vectors: usize,
+        modes: usize,
+    },
+    /// `mode` is 1-based.
+    #[error("point {point} (\"{name}\") has a non-finite {what} {value:?} in mode {mode}")]
+    NonFinitePointVector {
+        point: usize,
+        name: String,
+        what: &'static str,
+        mode: usize,
+        value: [f64; 3],
+    },
 }

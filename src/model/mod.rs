@@ -13,6 +13,7 @@ mod error;
 mod mass_properties;
 mod mesh;
 mod modes;
+mod points;
 mod validate;
 
 use std::path::Path;
@@ -23,6 +24,7 @@ pub use error::{Invalid, ModelError, ModelErrorKind};
 pub use mass_properties::{Hydrostatics, MassProperties};
 pub use mesh::{Mesh, Panel};
 pub use modes::DryMode;
+pub use points::Point;
 
 /// The value of the `format` field of a model file.
 pub const FORMAT: &str = "wetmodes-model";
@@ -63,6 +65,8 @@ pub struct Model {
     pub mass_properties: Option<MassProperties>,
     /// The hydrostatic restoring (`hydrostatics`: absent or false, true, or a matrix).
     pub hydrostatics: Hydrostatics,
+    /// Named points with their displacement in every mode (optional in the file, may be empty).
+    pub points: Vec<Point>,
 }
 
 /// A JSON document read only to check that no object has the same key twice (serde_json
@@ -142,6 +146,8 @@ struct ModelFile {
     mass_properties: Option<MassProperties>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     hydrostatics: Option<mass_properties::HydrostaticsField>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    points: Vec<Point>,
 }
 
 impl Model {
@@ -162,6 +168,7 @@ impl Model {
             modes,
             mass_properties: None,
             hydrostatics: Hydrostatics::None,
+            points: Vec::new(),
         };
         model.validate(source)?;
         Ok(model)
@@ -180,13 +187,22 @@ impl Model {
         Ok(self)
     }
 
+    /// The model with `points` added, validated again.
+    pub fn with_points(mut self, source: &str, points: Vec<Point>) -> Result<Model, ModelError> {
+        self.points = points;
+        self.validate(source)?;
+        Ok(self)
+    }
+
     /// Checks every invariant of a model (see the module `validate`); `source` names it in the
     /// error.
     pub fn validate(&self, source: &str) -> Result<(), ModelError> {
-        validate::validate(self).map_err(|invalid| ModelError {
-            origin: source.to_string(),
-            kind: invalid.into(),
-        })
+        validate::validate(self)
+            .and_then(|()| points::validate(&self.points, self.modes.len()))
+            .map_err(|invalid| ModelError {
+                origin: source.to_string(),
+                kind: invalid.into(),
+            })
     }
 
     /// Parses and validates a model from JSON text. `source` names it in error messages.
@@ -233,6 +249,7 @@ impl Model {
                 .hydrostatics
                 .map(Hydrostatics::from)
                 .unwrap_or_default(),
+            points: file.points,
         };
         model.validate(source)?;
         Ok(model)
@@ -260,6 +277,7 @@ impl Model {
             modes: self.modes.clone(),
             mass_properties: self.mass_properties.clone(),
             hydrostatics: self.hydrostatics.field(),
+            points: self.points.clone(),
         };
         serde_json::to_string(&file).expect("a model always serializes")
     }
