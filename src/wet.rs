@@ -391,6 +391,8 @@ mod tests {
                 dry_mode: 0,
                 share: 0.8,
             }],
+            // a = I (the dry masses above), A = 0; the shapes do not use it.
+            total_mass: DMatrix::identity(2, 2),
         };
         let shapes = wet_mode_shapes(&modes, &analysis);
         assert_eq!(shapes, vec![vec![[0.25, 0.0, 0.75]]]);
