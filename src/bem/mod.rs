@@ -28,8 +28,9 @@ use faer::{Accum, MatMut, MatRef, Par};
 use nalgebra::DMatrix;
 use thiserror::Error;
 
-use crate::model::{Mesh, Model, ModelError};
+use crate::model::{Model, ModelError};
 use kernel::Kernel;
+use symmetry::Split;
 
 /// A sink for progress messages of long computations (the CLI prints them on stderr, the FMU
 /// sends them to the master's logger).
@@ -189,97 +190,44 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
             .for_each(|i| on_free_surface[i] = true);
     }
     let m = modes.len();
-    let mirror = if options.use_symmetry {
-        let mirror = symmetry::detect(mesh);
-        if mirror.is_none() {
-            say(
-                "BEM: the mesh is not its own mirror image in y = 0 (within 1e-9 of its size): \
-                 solving the full system, at twice the time and four times the memory",
-            );
-        }
-        mirror
-    } else {
-        None
-    };
+    let split = Split::new(
+        mesh,
+        modes,
+        &on_free_surface,
+        Kernel::of_fluid(free_surface_z),
+        options.use_symmetry,
+    );
+    if options.use_symmetry && !split.is_split() {
+        say(
+            "BEM: the mesh is not its own mirror image in y = 0 (within 1e-9 of its size): \
+             solving the full system, at twice the time and four times the memory",
+        );
+    }
 
-    // The surface and modes integrated over, the image groups, the row order, and the systems:
-    // the full problem, or the two parities of a symmetric one on its half y > 0.
-    let fluid_kernel = Kernel::of_fluid(free_surface_z);
-    let (surface, all_modes, kernel, order, targets) = match &mirror {
-        None => (
-            mesh.clone(),
-            modes.clone(),
-            fluid_kernel,
-            (0..mesh.nodes.len())
-                .filter(|&i| !on_free_surface[i])
-                .collect::<Vec<usize>>(),
-            vec![assembly::Target {
-                unknowns: mesh.nodes.len() - on_free_surface.iter().filter(|&&w| w).count(),
-                parity: 1.0,
-                modes: 0..m,
-            }],
-        ),
-        Some(mirror) => {
-            let half = Mesh {
-                nodes: mesh.nodes.clone(),
-                panels: mirror.half_panels.iter().map(|&p| mesh.panels[p]).collect(),
-            };
-            let mut used = vec![false; mesh.nodes.len()];
-            half.panels.iter().flatten().for_each(|&n| used[n] = true);
-            let wetted = |i: &usize| used[*i] && !on_free_surface[*i];
-            // Nodes off the plane y = 0 first: they are the antisymmetric part's unknowns (it
-            // vanishes on the plane); the symmetric part has the plane's nodes too.
-            let mut order: Vec<usize> = (0..mesh.nodes.len())
-                .filter(wetted)
-                .filter(|&i| mirror.node[i] != i)
-                .collect();
-            let off_plane = order.len();
-            order.extend(
-                (0..mesh.nodes.len())
-                    .filter(wetted)
-                    .filter(|&i| mirror.node[i] == i),
-            );
-            let mut parts = mirror.modes_with_parity(modes, 1.0);
-            parts.extend(mirror.modes_with_parity(modes, -1.0));
-            (
-                half,
-                parts,
-                fluid_kernel.on_half_symmetric_in_y(),
-                order.clone(),
-                vec![
-                    assembly::Target {
-                        unknowns: order.len(),
-                        parity: 1.0,
-                        modes: 0..m,
-                    },
-                    assembly::Target {
-                        unknowns: off_plane,
-                        parity: -1.0,
-                        modes: m..2 * m,
-                    },
-                ],
-            )
-        }
-    };
-
-    if order.is_empty() {
+    if split.order.is_empty() {
         return Err(BemError::NothingWetted {
             model: model.name.clone(),
         });
     }
     say(&format!(
         "BEM: assembling {} collocation equations over {} panels for {m} modes{}",
-        order.len(),
-        surface.panels.len(),
-        if mirror.is_some() {
+        split.order.len(),
+        split.surface.panels.len(),
+        if split.is_split() {
             " (half of a mesh symmetric in y)"
         } else {
             ""
         }
     ));
     let start = Instant::now();
-    let disc = assembly::Discretization::new(&surface, &all_modes);
-    let systems = assembly::assemble(&surface, &disc, &kernel, &order, &targets)?;
+    let disc = assembly::Discretization::new(&split.surface, &split.modes);
+    let systems = assembly::assemble(
+        &split.surface,
+        &disc,
+        &split.kernel,
+        &split.order,
+        &split.targets,
+    )?;
     let mut timings = Timings {
         assembly_s: start.elapsed().as_secs_f64(),
         solve_s: 0.0,
@@ -291,7 +239,7 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
     let mut potentials = DMatrix::<f64>::zeros(nodes, m);
     let mut free_terms = vec![None; mesh.nodes.len()];
     let mut iterations = None;
-    for (system, target) in systems.iter().zip(&targets) {
+    for (system, target) in systems.iter().zip(&split.targets) {
         let n = target.unknowns;
         if n == 0 {
             continue;
@@ -305,20 +253,14 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
                 phi
             }
         };
-        // φ is written in place into the nalgebra storage of `potentials` through a faer view:
-        // unknown u is the potential at its node (and, times the parity, at its mirror node).
-        let mut view = MatMut::from_column_major_slice_mut(potentials.as_mut_slice(), nodes, m);
-        for (u, &node) in order[..n].iter().enumerate() {
-            let image = mirror.as_ref().map_or(node, |mirror| mirror.node[node]);
-            for r in 0..m {
-                view[(node, r)] += phi[(u, r)];
-                if image != node {
-                    view[(image, r)] += target.parity * phi[(u, r)];
-                }
-            }
-            free_terms[node] = Some(system.free_terms[u]);
-            free_terms[image] = Some(system.free_terms[u]);
-        }
+        // φ is written in place into the nalgebra storage of `potentials` through a faer view.
+        split.recombine(
+            target,
+            phi.as_ref(),
+            &system.free_terms,
+            MatMut::from_column_major_slice_mut(potentials.as_mut_slice(), nodes, m),
+            &mut free_terms,
+        );
     }
     timings.solve_s = start.elapsed().as_secs_f64();
     if potentials.iter().any(|v| !v.is_finite()) {
@@ -358,7 +300,7 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
         timings,
         potentials,
         free_terms,
-        symmetry_used: mirror.is_some(),
+        symmetry_used: split.is_split(),
         iterations,
     })
 }

@@ -1,10 +1,140 @@
 //! Port/starboard symmetry: a mesh that is its own mirror image in the plane y = 0 splits every
 //! problem into a part symmetric in y and a part antisymmetric in y, each solved on half the
 //! surface with the mirror as one more image term (sign +1 or −1): two systems of half the size.
+//! [`Split`] is the problem as the assembly and the solver see it (whole, or the two halves) and
+//! recombines their solutions into potentials at every node.
 
 use std::collections::{HashMap, HashSet};
 
+use faer::{MatMut, MatRef};
+
+use super::assembly::Target;
+use super::kernel::Kernel;
 use crate::model::{DryMode, Mesh};
+
+/// The collocation problem as solved: the whole wetted surface with one system, or, for a mesh
+/// symmetric in y, its half y > 0 with two systems, the parts of the modes symmetric (+1) and
+/// antisymmetric (−1) in y.
+pub(crate) struct Split {
+    /// The panels integrated over (all, or those of the half y > 0), on the mesh's nodes.
+    pub surface: Mesh,
+    /// The modes integrated: the model's, or their symmetric parts then their antisymmetric
+    /// parts (M + M).
+    pub modes: Vec<DryMode>,
+    /// The fluid's kernel, with the mirror images as a second group on a half.
+    pub kernel: Kernel,
+    /// The collocation nodes in row order; each target's unknowns are a prefix of it.
+    pub order: Vec<usize>,
+    /// The systems to form and solve.
+    pub targets: Vec<Target>,
+    /// The mirror map, if the problem is split.
+    mirror: Option<Mirror>,
+}
+
+impl Split {
+    /// The problem for the model's `modes` on `mesh` in a fluid of Green function `kernel`:
+    /// split in two if `use_symmetry` and the mesh is its own mirror image in y = 0 (see
+    /// [`detect`]), whole otherwise. Nodes with `on_free_surface` carry φ = 0 and are not
+    /// collocated.
+    pub fn new(
+        mesh: &Mesh,
+        modes: &[DryMode],
+        on_free_surface: &[bool],
+        kernel: Kernel,
+        use_symmetry: bool,
+    ) -> Split {
+        let m = modes.len();
+        let Some(mirror) = use_symmetry.then(|| detect(mesh)).flatten() else {
+            return Split {
+                surface: mesh.clone(),
+                modes: modes.to_vec(),
+                kernel,
+                order: (0..mesh.nodes.len())
+                    .filter(|&i| !on_free_surface[i])
+                    .collect(),
+                targets: vec![Target {
+                    unknowns: mesh.nodes.len() - on_free_surface.iter().filter(|&&w| w).count(),
+                    parity: 1.0,
+                    modes: 0..m,
+                }],
+                mirror: None,
+            };
+        };
+        let half = Mesh {
+            nodes: mesh.nodes.clone(),
+            panels: mirror.half_panels.iter().map(|&p| mesh.panels[p]).collect(),
+        };
+        let mut used = vec![false; mesh.nodes.len()];
+        half.panels.iter().flatten().for_each(|&n| used[n] = true);
+        let wetted = |i: &usize| used[*i] && !on_free_surface[*i];
+        // Nodes off the plane y = 0 first: they are the antisymmetric part's unknowns (it
+        // vanishes on the plane); the symmetric part has the plane's nodes too.
+        let mut order: Vec<usize> = (0..mesh.nodes.len())
+            .filter(wetted)
+            .filter(|&i| mirror.node[i] != i)
+            .collect();
+        let off_plane = order.len();
+        order.extend(
+            (0..mesh.nodes.len())
+                .filter(wetted)
+                .filter(|&i| mirror.node[i] == i),
+        );
+        let mut parts = mirror.modes_with_parity(modes, 1.0);
+        parts.extend(mirror.modes_with_parity(modes, -1.0));
+        Split {
+            surface: half,
+            modes: parts,
+            kernel: kernel.on_half_symmetric_in_y(),
+            targets: vec![
+                Target {
+                    unknowns: order.len(),
+                    parity: 1.0,
+                    modes: 0..m,
+                },
+                Target {
+                    unknowns: off_plane,
+                    parity: -1.0,
+                    modes: m..2 * m,
+                },
+            ],
+            order,
+            mirror: Some(mirror),
+        }
+    }
+
+    /// True if the mesh was found symmetric and the problem split into two halves.
+    pub fn is_split(&self) -> bool {
+        self.mirror.is_some()
+    }
+
+    /// Adds the solution `phi` (unknowns × modes, per unit ṗ_r, in m²) of `target` into the
+    /// `potentials` at every node (nodes × modes): unknown u is the potential at its node and,
+    /// times the target's parity, at its mirror node. Sets the free terms of both from the
+    /// system's `system_free_terms`.
+    pub fn recombine(
+        &self,
+        target: &Target,
+        phi: MatRef<f64>,
+        system_free_terms: &[f64],
+        mut potentials: MatMut<f64>,
+        free_terms: &mut [Option<f64>],
+    ) {
+        for (u, &node) in self.order[..target.unknowns].iter().enumerate() {
+            let image = self
+                .mirror
+                .as_ref()
+                .map_or(node, |mirror| mirror.node[node]);
+            for r in 0..phi.ncols() {
+                potentials[(node, r)] += phi[(u, r)];
+                if image != node {
+                    potentials[(image, r)] += target.parity * phi[(u, r)];
+                }
+            }
+            free_terms[node] = Some(system_free_terms[u]);
+            free_terms[image] = Some(system_free_terms[u]);
+        }
+    }
+}
 
 /// The mirror y → −y of a symmetric mesh.
 pub(crate) struct Mirror {
