@@ -2,6 +2,10 @@
 //! of a beam's degrees of freedom): the symmetric-definite generalized eigenproblem, once, for
 //! the wet analysis and the container ship's beam.
 
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
+use faer::{Mat, MatMut, MatRef, Par, Side};
 use nalgebra::DMatrix;
 
 /// The solutions of K x = λ M x, M symmetric positive definite, K symmetric.
@@ -16,34 +20,42 @@ pub(crate) struct GeneralizedEigen {
 
 /// Solves K x = λ M x: with the Cholesky factor M = L Lᵀ it is the ordinary symmetric
 /// eigenproblem S u = λ u, S = L⁻¹ K L⁻ᵀ (formed by two triangular solves and symmetrized),
-/// and x = L⁻ᵀ u. `None` if M is not positive definite. M is taken as it is (its lower
-/// triangle); a caller whose M is symmetric only up to round-off symmetrizes it first.
+/// and x = L⁻ᵀ u. `None` if M is not positive definite (or if S is not finite, K being beyond
+/// the range of f64 against M, where the eigensolver does not converge). M is taken as it is
+/// (its lower triangle); a caller whose M is symmetric only up to round-off symmetrizes it
+/// first.
+///
+/// The algebra is faer's (LLᵀ, triangular solves, self-adjoint eigendecomposition, sequential:
+/// the matrices have the size of the number of modes or of a beam's degrees of freedom); K and
+/// M are read and the eigenvectors written through faer views over the nalgebra storage.
 pub(crate) fn symmetric_definite_eigen(
     k: &DMatrix<f64>,
     m: DMatrix<f64>,
 ) -> Option<GeneralizedEigen> {
     let n = m.nrows();
-    let l = m.cholesky()?.l();
-    const FACTOR: &str = "a Cholesky factor has a positive diagonal";
-    let l_inv_k = l.solve_lower_triangular(k).expect(FACTOR);
-    let s = l
-        .solve_lower_triangular(&l_inv_k.transpose())
-        .expect(FACTOR);
-    let eigen = (0.5 * (&s + s.transpose())).symmetric_eigen();
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-    let lt = l.transpose();
+    let llt = view(&m).llt(Side::Lower).ok()?;
+    let l = llt.L();
+    let mut l_inv_k = view(k).to_owned();
+    solve_lower_triangular_in_place(l, l_inv_k.as_mut(), Par::Seq);
+    // L⁻¹ (L⁻¹ K)ᵀ = L⁻¹ K L⁻ᵀ for symmetric K.
+    let mut s = l_inv_k.transpose().to_owned();
+    solve_lower_triangular_in_place(l, s.as_mut(), Par::Seq);
+    let s = Mat::from_fn(n, n, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
+    // Eigenvalues in nondecreasing order (faer's guarantee).
+    let eigen = s.self_adjoint_eigen(Side::Lower).ok()?;
     let mut vectors = DMatrix::zeros(n, n);
-    for (j, &i) in order.iter().enumerate() {
-        let x = lt
-            .solve_upper_triangular(&eigen.eigenvectors.column(i))
-            .expect(FACTOR);
-        vectors.set_column(j, &x);
-    }
+    let mut x = MatMut::from_column_major_slice_mut(vectors.as_mut_slice(), n, n);
+    x.copy_from(eigen.U());
+    solve_upper_triangular_in_place(l.transpose(), x, Par::Seq);
     Some(GeneralizedEigen {
-        values: order.iter().map(|&i| eigen.eigenvalues[i]).collect(),
+        values: eigen.S().column_vector().iter().copied().collect(),
         vectors,
     })
+}
+
+/// A faer view of a nalgebra matrix (both column-major).
+fn view(a: &DMatrix<f64>) -> MatRef<'_, f64> {
+    MatRef::from_column_major_slice(a.as_slice(), a.nrows(), a.ncols())
 }
 
 #[cfg(test)]
