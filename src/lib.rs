@@ -45,9 +45,9 @@ mod geometry;
 #[forbid(unsafe_code)]
 pub mod hydrostatics;
 #[forbid(unsafe_code)]
-mod linalg;
-#[forbid(unsafe_code)]
 pub mod import;
+#[forbid(unsafe_code)]
+mod linalg;
 #[forbid(unsafe_code)]
 pub mod model;
 #[forbid(unsafe_code)]

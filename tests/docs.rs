@@ -99,7 +99,9 @@ fn every_documented_command_runs_or_is_a_scripted_one() {
                         String::from_utf8_lossy(&out.stderr)
                     );
                     ran += 1;
-                } else if words[0] == "cp" && words.len() == 3 && words[1].starts_with("tests/data/")
+                } else if words[0] == "cp"
+                    && words.len() == 3
+                    && words[1].starts_with("tests/data/")
                 {
                     std::fs::copy(root().join(words[1]), scratch.join(words[2]))
                         .unwrap_or_else(|e| panic!("{place}: {e}"));
@@ -132,16 +134,24 @@ fn every_documented_command_runs_or_is_a_scripted_one() {
 fn run_calculix(dir: &Path, job: &str, place: &str) {
     let deck = std::fs::read_to_string(dir.join(format!("{job}.inp")))
         .unwrap_or_else(|e| panic!("{place}: {e}"));
-    match Command::new("ccx").arg("-i").arg(job).current_dir(dir).output() {
+    match Command::new("ccx")
+        .arg("-i")
+        .arg(job)
+        .current_dir(dir)
+        .output()
+    {
         Ok(out) => assert!(
             out.status.success() && dir.join(format!("{job}.frd")).is_file(),
             "{place} failed: {}",
             String::from_utf8_lossy(&out.stdout)
         ),
         Err(_) => {
-            let checked_in = std::fs::read_to_string(root().join("tests/data/small_barge.inp"))
-                .unwrap();
-            assert_eq!(deck, checked_in, "{place}: no ccx, and no checked-in result of this deck");
+            let checked_in =
+                std::fs::read_to_string(root().join("tests/data/small_barge.inp")).unwrap();
+            assert_eq!(
+                deck, checked_in,
+                "{place}: no ccx, and no checked-in result of this deck"
+            );
             eprintln!("{place}: ccx is not installed; using tests/data/small_barge.frd");
             std::fs::copy(
                 root().join("tests/data/small_barge.frd"),

@@ -213,7 +213,9 @@ pub fn format_table(title: &str, rows: &[Comparison]) -> String {
 
 /// The rigid-body dominated wet modes of a floating model (more than half of their motion in
 /// the rigid-body dry modes) as text lines: frequency, period and dominant dry mode; zero-
-/// frequency modes (surge, sway, yaw without restoring) are listed by name only.
+/// frequency modes (surge, sway, yaw without restoring) are listed by name only, in the dry
+/// modes' order (their wet modes share the eigenvalue 0, so the eigensolver's order among them
+/// is round-off).
 pub fn format_rigid_body(model: &Model, wet: &WetAnalysis) -> String {
     let masses = model.generalized_masses();
     let shares = crate::wet::rigid_body_shares(&masses, &model.rigid_body_modes(), wet);
@@ -227,10 +229,9 @@ pub fn format_rigid_body(model: &Model, wet: &WetAnalysis) -> String {
         if share <= 0.5 {
             continue;
         }
-        let name = &model.modes[wet.dominant[j].dry_mode].name;
         let f = wet.frequencies_hz[j];
         if f == 0.0 {
-            free.push(name.as_str());
+            free.push(wet.dominant[j].dry_mode);
             continue;
         }
         // The two largest contributions, to show heave–pitch coupling.
@@ -251,7 +252,9 @@ pub fn format_rigid_body(model: &Model, wet: &WetAnalysis) -> String {
         );
     }
     if !free.is_empty() {
-        let _ = writeln!(out, "  no restoring: {}", free.join(", "));
+        free.sort_unstable();
+        let names: Vec<&str> = free.iter().map(|&r| model.modes[r].name.as_str()).collect();
+        let _ = writeln!(out, "  no restoring: {}", names.join(", "));
     }
     out
 }
