@@ -4,11 +4,13 @@
 
 use std::fmt::Write;
 
+mod common;
+
 use wetmodes::bem::{self, Options, Solver};
 use wetmodes::example::bodies;
 use wetmodes::import::surface::{SourcePanel, wetted_surface};
 use wetmodes::import::{ElementKind, gdf};
-use wetmodes::model::{DryMode, Fluid, Mesh, Model};
+use wetmodes::model::Mesh;
 
 /// Three smooth mode shapes of position.
 fn shapes(mesh: &Mesh) -> Vec<Vec<[f64; 3]>> {
@@ -24,28 +26,8 @@ fn shapes(mesh: &Mesh) -> Vec<Vec<[f64; 3]>> {
 }
 
 fn added_mass(mesh: Mesh) -> nalgebra::DMatrix<f64> {
-    let modes = shapes(&mesh)
-        .into_iter()
-        .enumerate()
-        .map(|(k, shape)| DryMode {
-            name: format!("mode {k}"),
-            frequency_hz: 1.0,
-            generalized_mass: 1.0,
-            shape,
-        })
-        .collect();
-    let model = Model::new(
-        "gdf test",
-        "hemisphere".to_string(),
-        String::new(),
-        Fluid {
-            density: 1025.0,
-            free_surface_z: Some(0.0),
-        },
-        mesh,
-        modes,
-    )
-    .unwrap();
+    let shapes = shapes(&mesh);
+    let model = common::model(mesh, Some(0.0), shapes);
     let options = Options {
         solver: Solver::DenseLu,
         progress: None,
