@@ -313,74 +313,7 @@ impl Instance {
         if let Some(s) = &self.structure {
             return Ok(s.clone());
         }
-        let slot = STRUCTURES
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .entry(self.bundled.guid.clone())
-            .or_default()
-            .clone();
-        // A panic while the lock was held (a master's logger, say) cannot leave a half-written
-        // slot: it holds a finished structure or nothing.
-        let mut cached = match slot.try_lock() {
-            Ok(guard) => guard,
-            Err(TryLockError::Poisoned(e)) => e.into_inner(),
-            Err(TryLockError::WouldBlock) => {
-                self.progress(
-                    "waiting for another instance of this FMU computing the generalized added mass",
-                );
-                slot.lock().unwrap_or_else(PoisonError::into_inner)
-            }
-        };
-        if let Some(s) = cached.as_ref() {
-            self.progress("generalized added mass taken from this process's cache");
-            return Ok(s.clone());
-        }
-        let threads = bem_threads(std::env::var(THREADS_VARIABLE).ok().as_deref())?;
-        let model = &self.bundled.model;
-        // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
-        // the one the analysis reports.
-        let defaults = bem::Options::default();
-        self.progress(&format!(
-            "computing the generalized added mass of {} modes on {} panels ({:?}, {threads} \
-             threads; set {THREADS_VARIABLE} to change)",
-            model.mode_count(),
-            model.mesh.panels.len(),
-            defaults.solver
-        ));
-        let started = Instant::now();
-        // The BEM may report from worker threads; only this (the master's) thread calls the
-        // logger, passing the messages on as they arrive.
-        let (sender, receiver) = mpsc::channel::<String>();
-        let progress: Progress = Arc::new(move |text: &str| {
-            // A closed receiver only means nobody listens any more.
-            let _ = sender.send(text.to_string());
-        });
-        // The BEM runs on a pool of its own (WETMODES_THREADS, else as many threads as cores),
-        // dropped when it is done: the master's process may use rayon's global pool for its own
-        // work.
-        let options = bem::Options {
-            progress: Some(progress),
-            threads,
-            ..defaults
-        };
-        let result = std::thread::scope(|scope| {
-            let worker = scope.spawn(move || Structure::from_model(model, &options));
-            for text in receiver {
-                self.progress(&text);
-            }
-            worker.join()
-        });
-        let structure = match result {
-            Ok(Ok(s)) => Arc::new(s),
-            Ok(Err(e)) => return Err(StructureError::Dynamics(e)),
-            Err(_) => return Err(StructureError::Panicked),
-        };
-        self.progress(&format!(
-            "generalized added mass computed in {:.3} s",
-            started.elapsed().as_secs_f64()
-        ));
-        *cached = Some(structure.clone());
-        Ok(structure)
+        shared_structure(&self.bundled, &|text| self.progress(text))
     }
 
     /// Builds the simulator from the current parameters and inputs (wet analysis, start state).
@@ -865,9 +798,85 @@ impl Instance {
     }
 }
 
+/// The structure of `bundled` (added mass at the model's density) from the process cache, or by
+/// the BEM on the FMU's own pool, reporting through `report` (called on this thread only).
+/// Shared by the FMI 2.0 and FMI 3.0 instances: both key the cache by the model's guid, so an
+/// FMI 3.0 instance of a model whose FMI 2.0 instance ran in the process costs no BEM.
+pub(crate) fn shared_structure(
+    bundled: &BundledModel,
+    report: &dyn Fn(&str),
+) -> Result<Arc<Structure>, StructureError> {
+    let slot = STRUCTURES
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+        .entry(bundled.guid.clone())
+        .or_default()
+        .clone();
+    // A panic while the lock was held (a master's logger, say) cannot leave a half-written
+    // slot: it holds a finished structure or nothing.
+    let mut cached = match slot.try_lock() {
+        Ok(guard) => guard,
+        Err(TryLockError::Poisoned(e)) => e.into_inner(),
+        Err(TryLockError::WouldBlock) => {
+            report("waiting for another instance of this FMU computing the generalized added mass");
+            slot.lock().unwrap_or_else(PoisonError::into_inner)
+        }
+    };
+    if let Some(s) = cached.as_ref() {
+        report("generalized added mass taken from this process's cache");
+        return Ok(s.clone());
+    }
+    let threads = bem_threads(std::env::var(THREADS_VARIABLE).ok().as_deref())?;
+    let model = &bundled.model;
+    // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
+    // the one the analysis reports.
+    let defaults = bem::Options::default();
+    report(&format!(
+        "computing the generalized added mass of {} modes on {} panels ({:?}, {threads} \
+         threads; set {THREADS_VARIABLE} to change)",
+        model.mode_count(),
+        model.mesh.panels.len(),
+        defaults.solver
+    ));
+    let started = Instant::now();
+    // The BEM may report from worker threads; only this (the master's) thread calls the
+    // logger, passing the messages on as they arrive.
+    let (sender, receiver) = mpsc::channel::<String>();
+    let progress: Progress = Arc::new(move |text: &str| {
+        // A closed receiver only means nobody listens any more.
+        let _ = sender.send(text.to_string());
+    });
+    // The BEM runs on a pool of its own (WETMODES_THREADS, else as many threads as cores),
+    // dropped when it is done: the master's process may use rayon's global pool for its own
+    // work.
+    let options = bem::Options {
+        progress: Some(progress),
+        threads,
+        ..defaults
+    };
+    let result = std::thread::scope(|scope| {
+        let worker = scope.spawn(move || Structure::from_model(model, &options));
+        for text in receiver {
+            report(&text);
+        }
+        worker.join()
+    });
+    let structure = match result {
+        Ok(Ok(s)) => Arc::new(s),
+        Ok(Err(e)) => return Err(StructureError::Dynamics(e)),
+        Err(_) => return Err(StructureError::Panicked),
+    };
+    report(&format!(
+        "generalized added mass computed in {:.3} s",
+        started.elapsed().as_secs_f64()
+    ));
+    *cached = Some(structure.clone());
+    Ok(structure)
+}
+
 /// Why the added mass of an instance could not be had.
 #[derive(Debug, thiserror::Error)]
-enum StructureError {
+pub(crate) enum StructureError {
     #[error("the added-mass computation panicked")]
     Panicked,
     #[error(transparent)]
@@ -881,7 +890,7 @@ enum StructureError {
 /// the instance to its error phase), so each answers fmi2Error with its message logged; fmi2Fatal
 /// is kept for a panic caught at the C boundary. The match names every variant, so that a new
 /// one has to be placed here.
-fn status_of(error: &DynamicsError) -> Status {
+pub(crate) fn status_of(error: &DynamicsError) -> Status {
     use DynamicsError as E;
     match error {
         // The structure: the BEM, the wet analysis, the sizes of its parts.

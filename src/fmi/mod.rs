@@ -11,7 +11,7 @@
 #[allow(unsafe_code)]
 mod exports;
 #[forbid(unsafe_code)]
-mod instance;
+pub(crate) mod instance;
 #[forbid(unsafe_code)]
 pub mod resources;
 #[allow(unsafe_code)]

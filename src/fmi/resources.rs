@@ -1,7 +1,7 @@
 //! The FMU's resources: locating the `resources/` folder from the URI the master passes, reading
 //! the bundled model, and the guid that ties the model to its modelDescription.xml.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
@@ -119,6 +119,12 @@ pub fn load_model(location: &str) -> Result<BundledModel, String> {
     let folder = resource_folder(location)?.ok_or_else(|| {
         "no fmuResourceLocation given: this FMU needs its resources/model.json".to_string()
     })?;
+    load_model_from_folder(&folder)
+}
+
+/// Reads and validates `model.json` from the resource folder `folder`, a native path (FMI 3.0
+/// passes `resourcePath` so; FMI 2.0's URI is decoded by [`resource_folder`] first).
+pub fn load_model_from_folder(folder: &Path) -> Result<BundledModel, String> {
     let path = folder.join(MODEL_FILE);
     let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let text =

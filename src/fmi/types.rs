@@ -73,6 +73,41 @@ pub enum Category {
     Progress = 2,
 }
 
+/// The rule of fmi2SetDebugLogging and fmi3SetDebugLogging over the switches of
+/// [`LOG_CATEGORIES`] (the same names in both versions): with no categories, all are switched;
+/// with `on`, only the listed ones are on and the rest off; with `off`, the listed ones are
+/// switched off and the rest keep their setting. Unknown names are an error naming them, and
+/// leave the switches as they were.
+pub fn switch_categories(
+    enabled: &mut [bool; LOG_CATEGORIES.len()],
+    on: bool,
+    categories: &[String],
+) -> Result<(), String> {
+    if categories.is_empty() {
+        *enabled = [on; LOG_CATEGORIES.len()];
+        return Ok(());
+    }
+    let mut switched = if on {
+        [false; LOG_CATEGORIES.len()]
+    } else {
+        *enabled
+    };
+    for name in categories {
+        let k = LOG_CATEGORIES
+            .iter()
+            .position(|(c, _)| c == name)
+            .ok_or_else(|| {
+                format!(
+                    "unknown log category \"{name}\" (known: {})",
+                    LOG_CATEGORIES.map(|(c, _)| c).join(", ")
+                )
+            })?;
+        switched[k] = on;
+    }
+    *enabled = switched;
+    Ok(())
+}
+
 /// Sends messages to the master's logger, honouring fmi2SetDebugLogging.
 #[derive(Debug)]
 pub struct Logger {
@@ -94,33 +129,9 @@ impl Logger {
         self.instance_name.to_str().unwrap_or("(not UTF-8)")
     }
 
-    /// fmi2SetDebugLogging: with no categories, all are switched; with `on`, only the listed
-    /// ones are on and the rest off; with `off`, the listed ones are switched off and the rest
-    /// keep their setting. Unknown names are an error naming them.
+    /// fmi2SetDebugLogging, by the rule of [`switch_categories`].
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled = [on; LOG_CATEGORIES.len()];
-            return Ok(());
-        }
-        let mut enabled = if on {
-            [false; LOG_CATEGORIES.len()]
-        } else {
-            self.enabled
-        };
-        for name in categories {
-            let k = LOG_CATEGORIES
-                .iter()
-                .position(|(c, _)| c == name)
-                .ok_or_else(|| {
-                    format!(
-                        "unknown log category \"{name}\" (known: {})",
-                        LOG_CATEGORIES.map(|(c, _)| c).join(", ")
-                    )
-                })?;
-            enabled[k] = on;
-        }
-        self.enabled = enabled;
-        Ok(())
+        switch_categories(&mut self.enabled, on, categories)
     }
 
     /// Logs `text` with `status`. A non-OK status is always logged (its reason must reach the
