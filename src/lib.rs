@@ -25,9 +25,9 @@
 //! ```
 
 //!
-//! `unsafe` is fenced by the compiler: the crate denies it, every module but [`fmi`] forbids it
-//! (a forbid cannot be lifted inside the module), and within [`fmi`] only the C boundary
-//! (`exports`, `types`) allows it. See docs/architecture.md.
+//! `unsafe` is fenced by the compiler: the crate denies it, every module but [`fmi`] and [`fmi3`]
+//! forbids it (a forbid cannot be lifted inside the module), and within [`fmi`] and [`fmi3`]
+//! only the C boundary (`exports`, `types`) allows it. See docs/architecture.md.
 
 #![deny(unsafe_code)]
 
@@ -40,6 +40,8 @@ pub mod dynamics;
 #[forbid(unsafe_code)]
 pub mod example;
 pub mod fmi;
+// FMI 3.0: like `fmi`, it fences `unsafe` to its C boundary itself (src/fmi3/mod.rs).
+pub mod fmi3;
 #[forbid(unsafe_code)]
 mod geometry;
 #[forbid(unsafe_code)]

@@ -1,0 +1,777 @@
+//! One FMI 3.0 co-simulation instance: the state machine of FMI 3.0 §4.2 / §2.3 (without event
+//! mode, configuration mode or intermediate updates), the array variables, and the simulator
+//! behind them. Safe Rust; the C boundary is in `exports`.
+//!
+//! The rules are those of the FMI 2.0 instance ([`crate::fmi`]): a call answered with an error
+//! changes nothing (every element is checked before any is applied), the reason of every error is
+//! logged, no fmi3OK leaves with a non-finite value, a failed initialization moves the instance to
+//! its error phase, and a panic caught at the boundary makes it unusable (fmi3Fatal).
+
+use std::collections::HashMap;
+use std::ffi::c_int;
+use std::sync::Arc;
+
+use crate::dynamics::{DynamicsError, MAX_ZETA, Parameters, Simulator, State, Structure};
+use crate::fmi::MAX_OUTPUT_DERIVATIVE_ORDER;
+use crate::fmi::instance::{shared_structure, status_of};
+use crate::fmi::resources::BundledModel;
+use crate::fmi::types::Status as Status2;
+use crate::fmi::variables::{Causality, Variable as Scalar};
+
+use super::types::{Category, DEPENDENT, Logger, Status};
+use super::variables::Variable;
+
+/// The states of FMI 3.0 co-simulation this FMU goes through (Step Mode is entered by
+/// fmi3ExitInitializationMode, as eventModeUsed is false), plus the error phase after a failed
+/// initialization and Fatal, after which nothing is allowed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl Phase {
+    const ALL: [Phase; 6] = [
+        Phase::Instantiated,
+        Phase::InitializationMode,
+        Phase::StepMode,
+        Phase::Terminated,
+        Phase::Error,
+        Phase::Fatal,
+    ];
+
+    fn code(self) -> u8 {
+        self as u8
+    }
+
+    fn from_code(code: u8) -> Option<Phase> {
+        Phase::ALL.into_iter().find(|p| p.code() == code)
+    }
+}
+
+/// A snapshot for fmi3GetFMUState: the phase and everything that determines the future.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    phase: Phase,
+    state: State,
+}
+
+/// One dependency of an element of an output on an element of a known, as
+/// fmi3GetVariableDependencies reports it: element indices are 1-based for arrays and 0 for a
+/// scalar (FMI 3.0 §2.2.10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dependency {
+    pub element_of_dependent: usize,
+    pub independent: u32,
+    pub element_of_independent: usize,
+    pub kind: c_int,
+}
+
+pub struct Instance {
+    pub logger: Logger,
+    bundled: BundledModel,
+    modes: usize,
+    phase: Phase,
+    defaults: Parameters,
+    parameters: Parameters,
+    start_time: f64,
+    /// fmi3EnterInitializationMode's stopTime, if defined: a step ending after it is an error.
+    stop_time: Option<f64>,
+    /// The inputs f, held over each step (FMI 3.0 has no input derivatives).
+    force: Vec<f64>,
+    /// The simulator does not have `force` yet.
+    inputs_changed: bool,
+    structure: Option<Arc<Structure>>,
+    simulator: Option<Simulator>,
+    /// Parameters were set after the simulator was built.
+    parameters_changed: bool,
+    /// The FMU states handed out, by the address the importer holds (as in FMI 2.0: a pointer
+    /// passed back is used only if it is one of these).
+    states: HashMap<usize, Box<Snapshot>>,
+}
+
+/// The FMI 3.0 status of an FMI 2.0 one (the same codes).
+fn status3(status: Status2) -> Status {
+    match status {
+        Status2::Ok => Status::Ok,
+        Status2::Warning => Status::Warning,
+        Status2::Discard => Status::Discard,
+        Status2::Error | Status2::Pending => Status::Error,
+        Status2::Fatal => Status::Fatal,
+    }
+}
+
+impl Instance {
+    pub fn new(logger: Logger, bundled: BundledModel) -> Instance {
+        let m = bundled.model.mode_count();
+        let defaults = Parameters {
+            rho: bundled.model.fluid.density,
+            zeta: vec![0.0; m],
+            p_start: vec![0.0; m],
+            pdot_start: vec![0.0; m],
+        };
+        Instance {
+            logger,
+            modes: m,
+            phase: Phase::Instantiated,
+            parameters: defaults.clone(),
+            defaults,
+            start_time: 0.0,
+            stop_time: None,
+            force: vec![0.0; m],
+            inputs_changed: false,
+            structure: None,
+            simulator: None,
+            parameters_changed: false,
+            states: HashMap::new(),
+            bundled,
+        }
+    }
+
+    /// Keeps `snapshot` as an FMU state of this instance; returns the address the importer holds.
+    pub fn keep_state(&mut self, snapshot: Snapshot) -> usize {
+        let boxed = Box::new(snapshot);
+        let address = &*boxed as *const Snapshot as usize;
+        self.states.insert(address, boxed);
+        address
+    }
+
+    /// The FMU state at `address`, if this instance handed it out and it was not freed.
+    pub fn state(&mut self, call: &str, address: usize) -> Result<&mut Snapshot, Status> {
+        if self.states.contains_key(&address) {
+            return Ok(self.states.get_mut(&address).expect("just checked"));
+        }
+        Err(self.error(&format!(
+            "{call}: the FMUState {address:#x} is not a live state of this instance (freed, or \
+             from another instance)"
+        )))
+    }
+
+    /// Frees the FMU state at `address`; false if it is not a live state of this instance.
+    pub fn free_state(&mut self, address: usize) -> bool {
+        self.states.remove(&address).is_some()
+    }
+
+    /// Marks the instance unusable after a panic was caught at the C boundary.
+    pub fn set_fatal(&mut self) {
+        self.phase = Phase::Fatal;
+    }
+
+    /// Logs `context: error` and answers the status the FMI 2.0 layer gives it
+    /// ([`crate::fmi::instance::status_of`], the one exhaustive match over the errors).
+    fn fail(&self, context: &str, error: &DynamicsError) -> Status {
+        let status = status3(status_of(error));
+        self.logger
+            .log(status, Category::Error, &format!("{context}{error}"));
+        status
+    }
+
+    /// Logs `text` as the reason of an fmi3Error and returns fmi3Error.
+    pub fn error(&self, text: &str) -> Status {
+        self.logger.log(Status::Error, Category::Error, text);
+        Status::Error
+    }
+
+    fn progress(&self, text: &str) {
+        self.logger.log(Status::Ok, Category::Progress, text);
+    }
+
+    /// fmi3Error for a call not allowed in the current phase.
+    fn illegal(&self, call: &str) -> Status {
+        self.error(&format!(
+            "{call} is not allowed in state {:?} (FMI 3.0 co-simulation state machine)",
+            self.phase
+        ))
+    }
+
+    /// Fails unless the phase is one of `allowed`.
+    fn require(&self, call: &str, allowed: &[Phase]) -> Result<(), Status> {
+        if allowed.contains(&self.phase) {
+            Ok(())
+        } else {
+            Err(self.illegal(call))
+        }
+    }
+
+    fn not_fatal(&self, call: &str) -> Result<(), Status> {
+        if self.phase == Phase::Fatal {
+            self.logger.log(
+                Status::Fatal,
+                Category::Error,
+                &format!("{call}: the instance is unusable after an earlier fatal error"),
+            );
+            return Err(Status::Fatal);
+        }
+        Ok(())
+    }
+
+    /// fmi3EnterInitializationMode: the experiment's times, then the added mass (the process
+    /// cache or the BEM) and the wet modes with the parameters as set.
+    pub fn enter_initialization_mode(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        const CALL: &str = "fmi3EnterInitializationMode";
+        if let Err(s) = self.require(CALL, &[Phase::Instantiated]) {
+            return s;
+        }
+        if !start_time.is_finite() {
+            return self.error(&format!("{CALL}: startTime {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return self.error(&format!(
+                "{CALL}: stopTime {stop} s is not a finite time after startTime {start_time} s"
+            ));
+        }
+        self.start_time = start_time;
+        self.stop_time = stop_time;
+        let structure = match &self.structure {
+            Some(s) => Ok(s.clone()),
+            None => shared_structure(&self.bundled, &|text| self.progress(text)),
+        };
+        match structure {
+            Ok(s) => self.structure = Some(s),
+            Err(e) => {
+                self.phase = Phase::Error;
+                return self.error(&format!("{CALL}: {e}"));
+            }
+        }
+        if let Err(s) = self.rebuild_simulator() {
+            self.phase = Phase::Error;
+            return s;
+        }
+        self.phase = Phase::InitializationMode;
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.require("fmi3ExitInitializationMode", &[Phase::InitializationMode]) {
+            return s;
+        }
+        if let Err(s) = self.refresh() {
+            return s;
+        }
+        self.phase = Phase::StepMode;
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.require("fmi3Terminate", &[Phase::StepMode]) {
+            return s;
+        }
+        self.phase = Phase::Terminated;
+        Status::Ok
+    }
+
+    /// fmi3Reset: back to Instantiated with the default parameters; the added mass stays cached.
+    pub fn reset(&mut self) -> Status {
+        if let Err(s) = self.not_fatal("fmi3Reset") {
+            return s;
+        }
+        self.phase = Phase::Instantiated;
+        self.parameters = self.defaults.clone();
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.force = vec![0.0; self.modes];
+        self.inputs_changed = false;
+        self.simulator = None;
+        self.parameters_changed = false;
+        Status::Ok
+    }
+
+    /// Builds the simulator from the current parameters and inputs (wet analysis, start state).
+    fn rebuild_simulator(&mut self) -> Result<(), Status> {
+        let Some(structure) = self.structure.clone() else {
+            return Err(self.error("internal: no added mass before initialization"));
+        };
+        let mut simulator = Simulator::new(structure, self.parameters.clone(), self.start_time)
+            .map_err(|e| self.fail("cannot start the simulation: ", &e))?;
+        simulator
+            .set_force(&self.force)
+            .map_err(|e| self.fail("", &e))?;
+        self.progress(&format!(
+            "wet modes for rho = {} kg/m3: {} Hz",
+            self.parameters.rho,
+            simulator
+                .wet_frequencies_hz()
+                .iter()
+                .map(|f| format!("{f:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        self.simulator = Some(simulator);
+        self.parameters_changed = false;
+        self.inputs_changed = false;
+        Ok(())
+    }
+
+    /// Brings the simulator up to date with parameters and inputs set since it was built.
+    fn refresh(&mut self) -> Result<(), Status> {
+        if self.parameters_changed || self.simulator.is_none() {
+            return self.rebuild_simulator();
+        }
+        if self.inputs_changed {
+            let simulator = self.simulator.as_mut().expect("checked above");
+            let result = simulator.set_force(&self.force);
+            result.map_err(|e| self.fail("", &e))?;
+            self.inputs_changed = false;
+        }
+        Ok(())
+    }
+
+    fn non_finite(&self, call: &str, name: &str, value: f64) -> Status {
+        self.error(&format!(
+            "{call}: {name} = {value} is not a finite number (the motion has left the range of \
+             floating-point numbers; restore an FMU state or reset)"
+        ))
+    }
+
+    fn variable(&self, call: &str, vr: u32) -> Result<Variable, Status> {
+        Variable::from_value_reference(vr).ok_or_else(|| {
+            self.error(&format!(
+                "{call}: unknown value reference {vr} (this FMU has Float64 variables 0..{})",
+                Variable::ALL.len() - 1
+            ))
+        })
+    }
+
+    /// The variables of `vrs`, checked against `n_values`, the number of serialized values the
+    /// importer passes (FMI 3.0: the sum of the variables' sizes).
+    fn variables(&self, call: &str, vrs: &[u32], n_values: usize) -> Result<Vec<Variable>, Status> {
+        let variables = vrs
+            .iter()
+            .map(|&vr| self.variable(call, vr))
+            .collect::<Result<Vec<_>, _>>()?;
+        let needed: usize = variables.iter().map(|v| v.len(self.modes)).sum();
+        if needed != n_values {
+            return Err(self.error(&format!(
+                "{call}: nValues = {n_values}, but the {} variables asked for have {needed} \
+                 values ({} modes)",
+                variables.len(),
+                self.modes
+            )));
+        }
+        Ok(variables)
+    }
+
+    /// The simulation time: the simulator's, else the start time.
+    fn time(&self) -> f64 {
+        self.simulator
+            .as_ref()
+            .map_or(self.start_time, Simulator::time)
+    }
+
+    pub fn get_float64(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        const CALL: &str = "fmi3GetFloat64";
+        if let Err(s) = self.not_fatal(CALL) {
+            return s;
+        }
+        let variables = match self.variables(CALL, vrs, values.len()) {
+            Ok(v) => v,
+            Err(s) => return s,
+        };
+        let computed_available = !matches!(self.phase, Phase::Instantiated | Phase::Error);
+        if computed_available && let Err(s) = self.refresh() {
+            return s;
+        }
+        let m = self.modes;
+        let mut out = values.iter_mut();
+        for variable in variables {
+            let computed: Option<Vec<f64>> = match (variable, &self.simulator) {
+                (Variable::Time, _) => Some(vec![self.time()]),
+                (Variable::Force, _) => Some(self.force.clone()),
+                (Variable::Rho, _) => Some(vec![self.parameters.rho]),
+                (Variable::Zeta, _) => Some(self.parameters.zeta.clone()),
+                (Variable::PStart, _) => Some(self.parameters.p_start.clone()),
+                (Variable::PdotStart, _) => Some(self.parameters.pdot_start.clone()),
+                (_, Some(sim)) if computed_available => Some(match variable {
+                    Variable::P => sim.p_derivative(0),
+                    Variable::Pdot => sim.p_derivative(1),
+                    Variable::Pddot => sim.p_derivative(2),
+                    Variable::DryFrequency => self
+                        .structure
+                        .as_ref()
+                        .map_or(vec![f64::NAN; m], |s| s.dry_frequencies_hz()),
+                    Variable::WetFrequency => sim.wet_frequencies_hz().to_vec(),
+                    Variable::AddedMass => {
+                        let a = sim.added_mass();
+                        (0..m * m).map(|k| a[(k / m, k % m)]).collect()
+                    }
+                    _ => unreachable!("the settable variables are answered above"),
+                }),
+                _ => None,
+            };
+            let Some(computed) = computed else {
+                return self.error(&format!(
+                    "{CALL}: {} is computed in fmi3EnterInitializationMode and not available in \
+                     state {:?}",
+                    variable.name(),
+                    self.phase
+                ));
+            };
+            for (k, value) in computed.into_iter().enumerate() {
+                if !value.is_finite() {
+                    let name = variable
+                        .element(k, m)
+                        .map_or_else(|| variable.name().to_string(), Scalar::name);
+                    return self.non_finite(CALL, &name, value);
+                }
+                *out.next().expect("nValues was checked") = value;
+            }
+        }
+        Status::Ok
+    }
+
+    pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        const CALL: &str = "fmi3SetFloat64";
+        if let Err(s) = self.not_fatal(CALL) {
+            return s;
+        }
+        let variables = match self.variables(CALL, vrs, values.len()) {
+            Ok(v) => v,
+            Err(s) => return s,
+        };
+        let parameters_settable =
+            matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
+        let inputs_settable = parameters_settable || self.phase == Phase::StepMode;
+        let m = self.modes;
+        // All or nothing: every element is checked before any is applied.
+        let mut accepted = Vec::with_capacity(values.len());
+        let mut given = values.iter();
+        for variable in variables {
+            let Some(causality) = variable.scalar_causality() else {
+                return self.error(&format!(
+                    "{CALL}: {} is the independent variable and cannot be set",
+                    variable.name()
+                ));
+            };
+            match causality {
+                Causality::Output | Causality::CalculatedParameter => {
+                    return self.error(&format!(
+                        "{CALL}: {} is a{} {} and cannot be set",
+                        variable.name(),
+                        if causality == Causality::Output {
+                            "n"
+                        } else {
+                            ""
+                        },
+                        causality.as_str()
+                    ));
+                }
+                Causality::Input if !inputs_settable => {
+                    return self.illegal(&format!("{CALL} of input {}", variable.name()));
+                }
+                Causality::Parameter if !parameters_settable => {
+                    return self.error(&format!(
+                        "{CALL}: {} is a fixed parameter; it can only be set before \
+                         fmi3ExitInitializationMode (state is {:?})",
+                        variable.name(),
+                        self.phase
+                    ));
+                }
+                _ => {}
+            }
+            for k in 0..variable.len(m) {
+                let value = *given.next().expect("nValues was checked");
+                let scalar = variable.element(k, m).expect("not time, checked above");
+                if !value.is_finite() {
+                    return self.error(&format!(
+                        "{CALL}: {} = {value} rejected (not a finite number)",
+                        scalar.name()
+                    ));
+                }
+                match scalar {
+                    Scalar::Rho if value <= 0.0 => {
+                        return self.error(&format!("{CALL}: rho = {value} kg/m3 is not positive"));
+                    }
+                    Scalar::Zeta(j) if !(0.0..=MAX_ZETA).contains(&value) => {
+                        return self.error(&format!(
+                            "{CALL}: zeta[{}] = {value} is outside 0..={MAX_ZETA:e}",
+                            j + 1
+                        ));
+                    }
+                    _ => accepted.push((scalar, value)),
+                }
+            }
+        }
+        for (scalar, value) in accepted {
+            match scalar {
+                Scalar::Force(i) => {
+                    self.force[i] = value;
+                    self.inputs_changed = true;
+                }
+                Scalar::Rho => self.set_parameter(|p| p.rho = value),
+                Scalar::Zeta(j) => self.set_parameter(|p| p.zeta[j] = value),
+                Scalar::PStart(i) => self.set_parameter(|p| p.p_start[i] = value),
+                Scalar::PdotStart(i) => self.set_parameter(|p| p.pdot_start[i] = value),
+                _ => unreachable!("outputs and calculated parameters are rejected above"),
+            }
+        }
+        Status::Ok
+    }
+
+    fn set_parameter(&mut self, set: impl FnOnce(&mut Parameters)) {
+        set(&mut self.parameters);
+        self.parameters_changed = true;
+    }
+
+    /// fmi3GetOutputDerivatives: `orders` has one order per value reference, applying to all its
+    /// elements; d^k p/dt^k for k = 1, 2 (and of ṗ, p̈ up to the third derivative of p) at the
+    /// current communication point, with the inputs held.
+    pub fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Status {
+        const CALL: &str = "fmi3GetOutputDerivatives";
+        if let Err(s) = self.require(CALL, &[Phase::StepMode, Phase::Terminated]) {
+            return s;
+        }
+        let variables = match self.variables(CALL, vrs, values.len()) {
+            Ok(v) => v,
+            Err(s) => return s,
+        };
+        let mut bases = Vec::with_capacity(variables.len());
+        for (&variable, &order) in variables.iter().zip(orders) {
+            let base = match variable {
+                Variable::P => 0,
+                Variable::Pdot => 1,
+                Variable::Pddot => 2,
+                other => {
+                    return self.error(&format!("{CALL}: {} is not an output", other.name()));
+                }
+            };
+            if !(1..=MAX_OUTPUT_DERIVATIVE_ORDER).contains(&order) {
+                return self.error(&format!(
+                    "{CALL}: order {order} of {} is outside 1..={MAX_OUTPUT_DERIVATIVE_ORDER}",
+                    variable.name()
+                ));
+            }
+            bases.push(base + order as usize);
+        }
+        if let Err(s) = self.refresh() {
+            return s;
+        }
+        let sim = self
+            .simulator
+            .as_ref()
+            .expect("refresh built the simulator");
+        let mut out = values.iter_mut();
+        for (variable, derivative) in variables.into_iter().zip(bases) {
+            for (i, value) in sim.p_derivative(derivative).into_iter().enumerate() {
+                if !value.is_finite() {
+                    let name = variable.element(i, self.modes).expect("an output").name();
+                    return self.non_finite(CALL, &format!("a derivative of {name}"), value);
+                }
+                *out.next().expect("nValues was checked") = value;
+            }
+        }
+        Status::Ok
+    }
+
+    /// fmi3DoStep; answers the status and the time reached (lastSuccessfulTime).
+    pub fn do_step(&mut self, communication_point: f64, step_size: f64) -> (Status, f64) {
+        let status = self.try_step(communication_point, step_size);
+        (status, self.time())
+    }
+
+    fn try_step(&mut self, communication_point: f64, step_size: f64) -> Status {
+        const CALL: &str = "fmi3DoStep";
+        if let Err(s) = self.require(CALL, &[Phase::StepMode]) {
+            return s;
+        }
+        if !(step_size.is_finite() && step_size > 0.0) {
+            return self.error(&format!(
+                "{CALL}: communicationStepSize {step_size} is not positive"
+            ));
+        }
+        if !communication_point.is_finite() {
+            return self.error(&format!(
+                "{CALL}: currentCommunicationPoint {communication_point} is not finite"
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            let end = communication_point + step_size;
+            if end - stop > 1e-9 * (stop.abs() + step_size) {
+                return self.error(&format!(
+                    "{CALL}: the step from {communication_point} s by {step_size} s ends after \
+                     stopTime {stop} s"
+                ));
+            }
+        }
+        if let Err(s) = self.refresh() {
+            return s;
+        }
+        let simulator = self
+            .simulator
+            .as_mut()
+            .expect("refresh built the simulator");
+        // As in FMI 2.0: the master's communication point is taken, within float noise.
+        let drift = (communication_point - simulator.time()).abs();
+        if drift > 1e-9 * (communication_point.abs() + step_size) {
+            let time = simulator.time();
+            return self.error(&format!(
+                "{CALL}: currentCommunicationPoint {communication_point} s is not the FMU's time \
+                 {time} s (restore an FMU state to go back)"
+            ));
+        }
+        let result = simulator
+            .set_time(communication_point)
+            .and_then(|()| simulator.step(step_size));
+        if let Err(e) = result {
+            return self.fail("fmi3DoStep: ", &e);
+        }
+        Status::Ok
+    }
+
+    /// fmi3GetNumberOfVariableDependencies and fmi3GetVariableDependencies: those of
+    /// modelDescription.xml's ModelStructure. p̈ depends on every element of f (direct
+    /// feedthrough through (a + A)⁻¹); p and ṗ on none (states); the wet frequencies and the
+    /// added mass on rho (initial unknowns); every other variable has no dependencies.
+    pub fn dependencies(&self, call: &str, vr: u32) -> Result<Vec<Dependency>, Status> {
+        self.not_fatal(call)?;
+        let variable = self.variable(call, vr)?;
+        let m = self.modes;
+        Ok(match variable {
+            Variable::Pddot => (1..=m)
+                .flat_map(|i| {
+                    (1..=m).map(move |j| Dependency {
+                        element_of_dependent: i,
+                        independent: Variable::Force.value_reference(),
+                        element_of_independent: j,
+                        kind: DEPENDENT,
+                    })
+                })
+                .collect(),
+            Variable::WetFrequency | Variable::AddedMass => (1..=variable.len(m))
+                .map(|i| Dependency {
+                    element_of_dependent: i,
+                    independent: Variable::Rho.value_reference(),
+                    element_of_independent: 0,
+                    kind: DEPENDENT,
+                })
+                .collect(),
+            _ => Vec::new(),
+        })
+    }
+
+    pub fn snapshot(&mut self) -> Result<Snapshot, Status> {
+        self.not_fatal("fmi3GetFMUState")?;
+        if self.simulator.is_some() {
+            self.refresh()?;
+        }
+        let state = match &self.simulator {
+            Some(sim) => sim.state(),
+            None => State {
+                parameters: self.parameters.clone(),
+                time: self.start_time,
+                motion: None,
+                force: self.force.clone(),
+                force_rate: vec![0.0; self.modes],
+            },
+        };
+        Ok(Snapshot {
+            phase: self.phase,
+            state,
+        })
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot) -> Status {
+        const CALL: &str = "fmi3SetFMUState";
+        if let Err(s) = self.not_fatal(CALL) {
+            return s;
+        }
+        let state = &snapshot.state;
+        if state.force.len() != self.modes {
+            return self.error(&format!(
+                "{CALL}: the state has {} modes, this FMU {}",
+                state.force.len(),
+                self.modes
+            ));
+        }
+        match &state.motion {
+            None => self.simulator = None,
+            Some(_) => {
+                let structure = match &self.structure {
+                    Some(s) => Ok(s.clone()),
+                    None => shared_structure(&self.bundled, &|text| self.progress(text)),
+                };
+                let structure = match structure {
+                    Ok(s) => s,
+                    Err(e) => return self.error(&format!("{CALL}: {e}")),
+                };
+                self.structure = Some(structure.clone());
+                let reuse = self
+                    .simulator
+                    .take()
+                    .filter(|s| s.parameters() == &state.parameters);
+                let simulator = match reuse {
+                    Some(s) => Ok(s),
+                    None => Simulator::new(structure, state.parameters.clone(), state.time),
+                };
+                match simulator.and_then(|mut s| s.set_state(state).map(|()| s)) {
+                    Ok(s) => self.simulator = Some(s),
+                    Err(e) => return self.error(&format!("{CALL}: {e}")),
+                }
+            }
+        }
+        if matches!(
+            snapshot.phase,
+            Phase::Instantiated | Phase::InitializationMode
+        ) || state.motion.is_none()
+        {
+            self.start_time = state.time;
+        }
+        self.parameters = state.parameters.clone();
+        self.force.clone_from(&state.force);
+        self.inputs_changed = false;
+        self.parameters_changed = false;
+        self.phase = snapshot.phase;
+        Status::Ok
+    }
+
+    /// The identity a serialized state carries: the instantiation token, marked as FMI 3.0 so
+    /// that a state of the FMI 2.0 FMU of the same model (other phases, input derivatives) is
+    /// rejected as foreign.
+    fn identity(&self) -> String {
+        format!("FMI 3.0 {}", self.bundled.guid)
+    }
+
+    /// The serialized form of a snapshot: the simulator state (versioned, with
+    /// [`Self::identity`]), then the phase.
+    pub fn serialize(&self, snapshot: &Snapshot) -> Vec<u8> {
+        let mut bytes = snapshot.state.to_bytes(&self.identity());
+        bytes.push(snapshot.phase.code());
+        bytes
+    }
+
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Status> {
+        const CALL: &str = "fmi3DeserializeFMUState";
+        let fail = |e: String| self.error(&format!("{CALL}: {e}"));
+        let (state, rest) = State::from_bytes(bytes, &self.identity())
+            .map_err(|e| self.fail("fmi3DeserializeFMUState: ", &e))?;
+        let phase = match rest {
+            [code] => Phase::from_code(*code)
+                .filter(|&p| p != Phase::Fatal)
+                .ok_or_else(|| fail(format!("corrupt state (phase {code})")))?,
+            _ => {
+                return Err(fail(format!(
+                    "corrupt state ({} trailing bytes)",
+                    rest.len()
+                )));
+            }
+        };
+        if state.force.len() != self.modes {
+            return Err(fail(format!(
+                "the state has {} modes, this FMU {}",
+                state.force.len(),
+                self.modes
+            )));
+        }
+        Ok(Snapshot { phase, state })
+    }
+}

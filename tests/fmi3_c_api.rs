@@ -1,0 +1,919 @@
+//! The FMI 3.0 C API in-process: the life cycle against the FMI 2.0 instance of the same model
+//! (the same core, so the same numbers to the last bit), the state machine and its misuse
+//! (answered with fmi3Error and a logged reason), NULL pointers, a wrong instantiation token,
+//! FMU state round trips, variable dependencies and the unsupported functions.
+
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+
+use wetmodes::example::bodies::floating_hemisphere_model;
+use wetmodes::fmi::resources::guid;
+use wetmodes::fmi3::types::Status;
+use wetmodes::fmi3::variables::Variable;
+use wetmodes::fmi3::*;
+
+/// Modes of the test hemisphere.
+const M: usize = 2;
+
+/// The messages one instance logged, as (status, category, text).
+type Log = Mutex<Vec<(c_int, String, String)>>;
+
+extern "C" fn capture(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    text: *const c_char,
+) {
+    // SAFETY: env is the &Log the test passed; the strings are valid C strings for the call.
+    unsafe {
+        let log = &*(env as *const Log);
+        let category = CStr::from_ptr(category).to_string_lossy().into_owned();
+        let text = CStr::from_ptr(text).to_string_lossy().into_owned();
+        log.lock().unwrap().push((status, category, text));
+    }
+}
+
+fn new_log() -> &'static Log {
+    Box::leak(Box::new(Mutex::new(Vec::new())))
+}
+
+/// The texts logged with a status of at least fmi3Error.
+fn errors(log: &Log) -> Vec<String> {
+    log.lock()
+        .unwrap()
+        .iter()
+        .filter(|(s, _, _)| *s >= Status::Error as c_int)
+        .map(|(_, _, t)| t.clone())
+        .collect()
+}
+
+/// The last error logged, which must exist.
+fn last_error(log: &Log) -> String {
+    errors(log).pop().expect("an error was logged")
+}
+
+/// A temporary FMU folder with resources/model.json: the floating hemisphere (radius 2 m, modes
+/// P1 and P3) of the FMI 2.0 tests.
+struct Fixture {
+    dir: std::path::PathBuf,
+    token: String,
+    /// resourcePath: the native path of resources/, with the trailing separator of FMI 3.0.
+    resources: String,
+    /// The FMI 2.0 fmuResourceLocation of the same folder.
+    uri: String,
+}
+
+impl Fixture {
+    fn new(tag: &str) -> Fixture {
+        let model =
+            floating_hemisphere_model(2.0, 4, &[(1, 0.8, 5000.0), (3, 2.1, 3000.0)]).unwrap();
+        let bytes = model.to_json();
+        let dir = std::env::temp_dir().join(format!("wetmodes-fmi3-{tag}-{}", std::process::id()));
+        let resources = dir.join("resources");
+        std::fs::create_dir_all(&resources).unwrap();
+        std::fs::write(resources.join("model.json"), bytes.as_bytes()).unwrap();
+        Fixture {
+            token: guid(bytes.as_bytes()),
+            resources: format!("{}/", resources.display()),
+            uri: format!("file://{}", resources.display()),
+            dir,
+        }
+    }
+
+    fn instantiate_with(&self, token: &str, resources: &str, log: &'static Log) -> InstanceHandle {
+        let name = CString::new("hull").unwrap();
+        let token = CString::new(token).unwrap();
+        let resources = CString::new(resources).unwrap();
+        // SAFETY: valid C strings and callback for the call.
+        unsafe {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token.as_ptr(),
+                resources.as_ptr(),
+                0,
+                1,
+                0,
+                0,
+                null(),
+                0,
+                log as *const Log as *mut c_void,
+                Some(capture),
+                null_mut(),
+            )
+        }
+    }
+
+    fn instantiate(&self, log: &'static Log) -> InstanceHandle {
+        let c = self.instantiate_with(&self.token, &self.resources, log);
+        assert!(!c.is_null(), "{:?}", log.lock().unwrap());
+        c
+    }
+}
+
+impl Drop for Fixture {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn vr(v: Variable) -> u32 {
+    v.value_reference()
+}
+
+fn get(c: InstanceHandle, vars: &[Variable]) -> (Status, Vec<f64>) {
+    let vrs: Vec<u32> = vars.iter().map(|&v| vr(v)).collect();
+    let n: usize = vars.iter().map(|v| v.len(M)).sum();
+    let mut out = vec![0.0; n];
+    // SAFETY: vrs has nvr elements, out n.
+    let status = unsafe { fmi3GetFloat64(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), n) };
+    (status, out)
+}
+
+fn set(c: InstanceHandle, vars: &[Variable], values: &[f64]) -> Status {
+    let vrs: Vec<u32> = vars.iter().map(|&v| vr(v)).collect();
+    // SAFETY: vrs has nvr elements, values its length.
+    unsafe { fmi3SetFloat64(c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }
+}
+
+fn enter(c: InstanceHandle, start: f64, stop: Option<f64>) -> Status {
+    // SAFETY: c is live or NULL.
+    unsafe {
+        fmi3EnterInitializationMode(
+            c,
+            0,
+            0.0,
+            start,
+            u8::from(stop.is_some()),
+            stop.unwrap_or(0.0),
+        )
+    }
+}
+
+/// fmi3DoStep; the status and lastSuccessfulTime.
+fn step(c: InstanceHandle, t: f64, h: f64) -> (Status, f64) {
+    let (mut event, mut terminate, mut early, mut last) = (7u8, 7u8, 7u8, f64::NAN);
+    // SAFETY: c is live or NULL; the outputs are writable.
+    let status = unsafe {
+        fmi3DoStep(
+            c,
+            t,
+            h,
+            1,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        )
+    };
+    if status == Status::Ok {
+        assert_eq!((event, terminate, early), (0, 0, 0));
+    }
+    (status, last)
+}
+
+fn outputs() -> [Variable; 3] {
+    [Variable::P, Variable::Pdot, Variable::Pddot]
+}
+
+/// The FMI 2.0 instance of the same folder, for the comparisons.
+mod fmi2 {
+    use super::*;
+    use wetmodes::fmi::types::{CallbackFunctions, Status as Status2};
+    use wetmodes::fmi::variables::{Layout, Variable as Scalar};
+    use wetmodes::fmi::*;
+
+    pub fn instantiate(fixture: &Fixture) -> Component {
+        let name = CString::new("hull2").unwrap();
+        let guid = CString::new(fixture.token.clone()).unwrap();
+        let uri = CString::new(fixture.uri.clone()).unwrap();
+        let cb = CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: null_mut(),
+        };
+        // SAFETY: valid C strings and callbacks for the call.
+        let c =
+            unsafe { fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), uri.as_ptr(), &cb, 0, 0) };
+        assert!(!c.is_null());
+        c
+    }
+
+    pub fn set(c: Component, vars: &[Scalar], values: &[f64]) {
+        let layout = Layout::new(M);
+        let vrs: Vec<u32> = vars.iter().map(|&v| layout.value_reference(v)).collect();
+        // SAFETY: arrays of nvr elements.
+        assert_eq!(
+            unsafe { fmi2SetReal(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
+            Status2::Ok
+        );
+    }
+
+    /// p, ṗ, p̈ in the order of the FMI 3.0 arrays p, pdot, pddot.
+    pub fn outputs(c: Component) -> Vec<f64> {
+        let layout = Layout::new(M);
+        let vars: Vec<Scalar> = [
+            Scalar::P as fn(usize) -> Scalar,
+            Scalar::Pdot,
+            Scalar::Pddot,
+        ]
+        .iter()
+        .flat_map(|f| (0..M).map(f))
+        .collect();
+        let vrs: Vec<u32> = vars.iter().map(|&v| layout.value_reference(v)).collect();
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: arrays of nvr elements.
+        assert_eq!(
+            unsafe { fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
+            Status2::Ok
+        );
+        out
+    }
+
+    pub fn start(c: Component, t0: f64) {
+        // SAFETY: c is live.
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, t0, 0, 0.0), Status2::Ok);
+            assert_eq!(fmi2EnterInitializationMode(c), Status2::Ok);
+            assert_eq!(fmi2ExitInitializationMode(c), Status2::Ok);
+        }
+    }
+
+    pub fn step(c: Component, t: f64, h: f64) {
+        // SAFETY: c is live.
+        assert_eq!(unsafe { fmi2DoStep(c, t, h, 1) }, Status2::Ok);
+    }
+
+    pub fn free(c: Component) {
+        // SAFETY: c is live and not used afterwards.
+        unsafe { fmi2FreeInstance(c) }
+    }
+
+    pub use wetmodes::fmi::fmi2GetFMUstate as get_state;
+    pub use wetmodes::fmi::fmi2SerializeFMUstate as serialize;
+    pub use wetmodes::fmi::fmi2SerializedFMUstateSize as serialized_size;
+    pub use wetmodes::fmi::variables::Variable as S;
+}
+
+#[test]
+fn version() {
+    // SAFETY: a static C string.
+    let v = unsafe { CStr::from_ptr(fmi3GetVersion()) };
+    assert_eq!(v.to_str().unwrap(), "3.0");
+}
+
+/// The same model, parameters and held inputs through FMI 3.0 and FMI 2.0 (with zero input
+/// derivatives): the same simulator runs the same operations, so the outputs agree bit for bit;
+/// the FMI 2.0 instance is the one tests/fmi_c_api.rs checks against the equations of motion.
+#[test]
+fn life_cycle_matches_the_fmi2_instance_bit_for_bit() {
+    let fixture = Fixture::new("life");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    let c2 = fmi2::instantiate(&fixture);
+    use fmi2::S;
+    assert_eq!(set(c, &[Variable::Zeta], &[0.02, 0.05]), Status::Ok);
+    assert_eq!(
+        set(
+            c,
+            &[Variable::PStart, Variable::PdotStart],
+            &[0.01, 0.0, 0.0, -0.02]
+        ),
+        Status::Ok
+    );
+    fmi2::set(
+        c2,
+        &[S::Zeta(0), S::Zeta(1), S::PStart(0), S::PdotStart(1)],
+        &[0.02, 0.05, 0.01, -0.02],
+    );
+    assert_eq!(enter(c, 1.5, Some(4.0)), Status::Ok);
+    // The calculated parameters in initialization mode; added_mass row-major, symmetric.
+    let (status, calculated) = get(
+        c,
+        &[
+            Variable::DryFrequency,
+            Variable::WetFrequency,
+            Variable::AddedMass,
+        ],
+    );
+    assert_eq!(status, Status::Ok);
+    assert!((calculated[0] - 0.8).abs() < 1e-12 && (calculated[1] - 2.1).abs() < 1e-12);
+    assert!(
+        calculated[2] < calculated[0] && calculated[3] < calculated[1],
+        "{calculated:?}"
+    );
+    assert_eq!(calculated[5], calculated[6], "A is symmetric");
+    // SAFETY: c is live.
+    assert_eq!(unsafe { fmi3ExitInitializationMode(c) }, Status::Ok);
+    fmi2::start(c2, 1.5);
+    assert_eq!(get(c, &outputs()).1, fmi2::outputs(c2));
+
+    let force = [100.0, -50.0];
+    assert_eq!(set(c, &[Variable::Force], &force), Status::Ok);
+    fmi2::set(c2, &[S::Force(0), S::Force(1)], &force);
+    let mut t = 1.5;
+    // Variable steps, as canHandleVariableCommunicationStepSize says.
+    for k in 0..100 {
+        let h = if k % 3 == 0 { 0.02 } else { 0.01 };
+        let (status, last) = step(c, t, h);
+        assert_eq!(status, Status::Ok, "{:?}", errors(log));
+        fmi2::step(c2, t, h);
+        t += h;
+        assert!((last - t).abs() < 1e-12);
+        assert_eq!(get(c, &outputs()).1, fmi2::outputs(c2), "at t = {t}");
+    }
+    let (_, now) = get(c, &[Variable::Time]);
+    assert!((now[0] - t).abs() < 1e-12);
+    // Output derivatives: d/dt p = ṗ, d²/dt² p = p̈ = d/dt ṗ.
+    let (_, v) = get(c, &outputs());
+    let vrs = [vr(Variable::P), vr(Variable::P), vr(Variable::Pdot)];
+    let mut d = [0.0; 3 * M];
+    // SAFETY: vrs and orders have 3 elements, d 3 M.
+    let status = unsafe {
+        fmi3GetOutputDerivatives(
+            c,
+            vrs.as_ptr(),
+            3,
+            [1, 2, 1].as_ptr(),
+            d.as_mut_ptr(),
+            3 * M,
+        )
+    };
+    assert_eq!(status, Status::Ok);
+    assert_eq!(&d[..M], &v[M..2 * M]);
+    assert_eq!(&d[M..2 * M], &v[2 * M..]);
+    assert_eq!(&d[2 * M..], &v[2 * M..]);
+    // Order 3 is beyond maxOutputDerivativeOrder; f is not an output.
+    // SAFETY: as above, one value reference.
+    unsafe {
+        assert_eq!(
+            fmi3GetOutputDerivatives(c, vrs.as_ptr(), 1, [3].as_ptr(), d.as_mut_ptr(), M),
+            Status::Error
+        );
+        assert!(last_error(log).contains("order 3"));
+        let f = [vr(Variable::Force)];
+        assert_eq!(
+            fmi3GetOutputDerivatives(c, f.as_ptr(), 1, [1].as_ptr(), d.as_mut_ptr(), M),
+            Status::Error
+        );
+        assert!(last_error(log).contains("f is not an output"));
+    }
+    // A step past stopTime 4 s is refused.
+    assert_eq!(step(c, t, 3.0).0, Status::Error);
+    assert!(last_error(log).contains("stopTime"));
+    // SAFETY: c is live until fmi3FreeInstance.
+    unsafe {
+        assert_eq!(fmi3Terminate(c), Status::Ok);
+        assert_eq!(fmi3Reset(c), Status::Ok);
+        assert_eq!(
+            get(c, &[Variable::Zeta, Variable::PStart]).1,
+            vec![0.0; 2 * M]
+        );
+        fmi3FreeInstance(c);
+    }
+    fmi2::free(c2);
+}
+
+#[test]
+fn illegal_call_sequences_are_answered_with_error_and_a_message() {
+    let fixture = Fixture::new("sequence");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    // SAFETY: c is live until fmi3FreeInstance.
+    unsafe {
+        assert_eq!(step(c, 0.0, 0.1).0, Status::Error);
+        assert!(last_error(log).contains("fmi3DoStep is not allowed in state Instantiated"));
+        assert_eq!(fmi3ExitInitializationMode(c), Status::Error);
+        assert_eq!(fmi3Terminate(c), Status::Error);
+        // Computed variables are not there before initialization.
+        assert_eq!(get(c, &[Variable::P]).0, Status::Error);
+        assert!(last_error(log).contains("p is computed in fmi3EnterInitializationMode"));
+        assert_eq!(enter(c, 1.0, Some(0.5)), Status::Error);
+        assert!(last_error(log).contains("stopTime"));
+        assert_eq!(enter(c, f64::NAN, None), Status::Error);
+        assert_eq!(enter(c, 0.0, None), Status::Ok);
+        assert_eq!(enter(c, 0.0, None), Status::Error);
+        assert_eq!(fmi3ExitInitializationMode(c), Status::Ok);
+        assert_eq!(fmi3EnterStepMode(c), Status::Error);
+        assert!(last_error(log).contains("fmi3EnterStepMode is not supported"));
+        assert_eq!(fmi3EnterEventMode(c), Status::Error);
+        assert!(last_error(log).contains("no event mode"));
+        // Parameters are fixed after initialization; outputs, calculated parameters and time
+        // are never set.
+        assert_eq!(set(c, &[Variable::Rho], &[1000.0]), Status::Error);
+        assert!(last_error(log).contains("rho is a fixed parameter"));
+        assert_eq!(set(c, &[Variable::P], &[0.0; M]), Status::Error);
+        assert!(last_error(log).contains("p is an output"));
+        assert_eq!(set(c, &[Variable::AddedMass], &[0.0; M * M]), Status::Error);
+        assert_eq!(set(c, &[Variable::Time], &[0.0]), Status::Error);
+        assert!(last_error(log).contains("independent variable"));
+        // The communication point must be the FMU's time.
+        assert_eq!(step(c, 5.0, 0.1).0, Status::Error);
+        assert!(last_error(log).contains("is not the FMU's time"));
+        assert_eq!(step(c, 0.0, -0.1).0, Status::Error);
+        assert_eq!(step(c, 0.0, 0.1).0, Status::Ok);
+        assert_eq!(fmi3Terminate(c), Status::Ok);
+        assert_eq!(step(c, 0.1, 0.1).0, Status::Error);
+        assert!(last_error(log).contains("not allowed in state Terminated"));
+        fmi3FreeInstance(c);
+    }
+}
+
+#[test]
+fn bad_values_sizes_and_references_change_nothing() {
+    let fixture = Fixture::new("values");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    let vrs = [vr(Variable::Force)];
+    let mut out = [0.0; 3];
+    // SAFETY: c is live until fmi3FreeInstance; the arrays have the lengths passed (or are
+    // NULL, which the FMU must refuse).
+    unsafe {
+        // nValues must be the sum of the arrays' sizes.
+        assert_eq!(
+            fmi3GetFloat64(c, vrs.as_ptr(), 1, out.as_mut_ptr(), 3),
+            Status::Error
+        );
+        assert!(last_error(log).contains("nValues = 3"));
+        assert_eq!(
+            fmi3SetFloat64(c, vrs.as_ptr(), 1, out.as_ptr(), 1),
+            Status::Error
+        );
+        assert_eq!(
+            fmi3GetFloat64(c, [99].as_ptr(), 1, out.as_mut_ptr(), 1),
+            Status::Error
+        );
+        assert!(last_error(log).contains("unknown value reference 99"));
+        assert_eq!(
+            fmi3GetFloat64(c, null(), 1, out.as_mut_ptr(), 1),
+            Status::Error
+        );
+        assert!(last_error(log).contains("NULL"));
+        assert_eq!(
+            fmi3GetFloat64(c, vrs.as_ptr(), 1, null_mut(), 2),
+            Status::Error
+        );
+    }
+    // All or nothing: a NaN in the second element leaves the first unchanged.
+    assert_eq!(set(c, &[Variable::Force], &[5.0, f64::NAN]), Status::Error);
+    assert!(last_error(log).contains("f[2] = NaN rejected"));
+    assert_eq!(get(c, &[Variable::Force]).1, vec![0.0, 0.0]);
+    let rho = get(c, &[Variable::Rho]).1;
+    assert_eq!(
+        set(
+            c,
+            &[Variable::Rho, Variable::Zeta],
+            &[rho[0] + 1.0, 0.1, -1.0]
+        ),
+        Status::Error
+    );
+    assert!(last_error(log).contains("zeta[2] = -1"));
+    assert_eq!(
+        get(c, &[Variable::Rho, Variable::Zeta]).1,
+        vec![rho[0], 0.0, 0.0]
+    );
+    assert_eq!(set(c, &[Variable::Rho], &[0.0]), Status::Error);
+    // Types this FMU has no variables of: nothing asked is fine, anything else an error.
+    let mut i = [0i32; 1];
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(fmi3GetInt32(c, null(), 0, i.as_mut_ptr(), 0), Status::Ok);
+        assert_eq!(
+            fmi3GetInt32(c, [1].as_ptr(), 1, i.as_mut_ptr(), 1),
+            Status::Error
+        );
+        assert!(last_error(log).contains("only Float64"));
+        assert_eq!(
+            fmi3SetBoolean(c, [1].as_ptr(), 1, [1u8].as_ptr(), 1),
+            Status::Error
+        );
+        let unknown = CString::new("logNothing").unwrap();
+        assert_eq!(
+            fmi3SetDebugLogging(c, 1, 1, [unknown.as_ptr()].as_ptr()),
+            Status::Error
+        );
+        assert!(last_error(log).contains("unknown log category \"logNothing\""));
+        fmi3FreeInstance(c);
+    }
+}
+
+/// A huge start displacement never gives fmi3OK with non-finite outputs.
+#[test]
+fn no_ok_with_non_finite_outputs() {
+    let fixture = Fixture::new("finite");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    assert_eq!(
+        set(c, &[Variable::PStart], &[f64::MAX, f64::MAX]),
+        Status::Ok
+    );
+    let mut ok = enter(c, 0.0, None) == Status::Ok;
+    // SAFETY: c is live.
+    ok = ok && unsafe { fmi3ExitInitializationMode(c) } == Status::Ok;
+    ok = ok && step(c, 0.0, 0.01).0 == Status::Ok;
+    let (status, values) = get(c, &[Variable::P, Variable::Pdot, Variable::Pddot]);
+    assert!(
+        status != Status::Ok || values.iter().all(|v| v.is_finite()),
+        "{values:?}"
+    );
+    assert!(
+        !ok || status != Status::Ok,
+        "OK all the way from p = DBL_MAX"
+    );
+    assert!(!errors(log).is_empty());
+    // SAFETY: c is live and not used afterwards.
+    unsafe { fmi3FreeInstance(c) };
+}
+
+#[test]
+fn instantiation_is_refused_with_the_reason_logged() {
+    let fixture = Fixture::new("refused");
+    let log = new_log();
+    let c = fixture.instantiate_with(
+        "{00000000-0000-0000-0000-000000000000}",
+        &fixture.resources,
+        log,
+    );
+    assert!(c.is_null());
+    assert!(
+        last_error(log)
+            .contains("instantiationToken {00000000-0000-0000-0000-000000000000} does not match")
+    );
+    // A native path, with or without the trailing separator; a URI is not one.
+    let without_slash = fixture.resources.trim_end_matches('/').to_string();
+    let c = fixture.instantiate_with(&fixture.token, &without_slash, log);
+    assert!(!c.is_null());
+    // SAFETY: c is live and not used afterwards.
+    unsafe { fmi3FreeInstance(c) };
+    assert!(
+        fixture
+            .instantiate_with(&fixture.token, &fixture.uri, log)
+            .is_null()
+    );
+    assert!(last_error(log).contains("cannot read file:"));
+    assert!(fixture.instantiate_with(&fixture.token, "", log).is_null());
+    assert!(last_error(log).contains("resourcePath is empty"));
+    let name = CString::new("hull").unwrap();
+    let token = CString::new(fixture.token.clone()).unwrap();
+    let resources = CString::new(fixture.resources.clone()).unwrap();
+    let env = log as *const Log as *mut c_void;
+    // SAFETY: valid C strings (or NULL) and callback for each call.
+    unsafe {
+        // eventModeUsed: this FMU has no event mode.
+        let c = fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            0,
+            0,
+            1,
+            0,
+            null(),
+            0,
+            env,
+            Some(capture),
+            null_mut(),
+        );
+        assert!(c.is_null());
+        assert!(last_error(log).contains("eventModeUsed"));
+        let c = fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            0,
+            0,
+            0,
+            0,
+            [1].as_ptr(),
+            1,
+            env,
+            Some(capture),
+            null_mut(),
+        );
+        assert!(c.is_null());
+        assert!(last_error(log).contains("intermediate"));
+        let c = fmi3InstantiateCoSimulation(
+            null(),
+            null(),
+            null(),
+            0,
+            0,
+            0,
+            0,
+            null(),
+            0,
+            env,
+            Some(capture),
+            null_mut(),
+        );
+        assert!(c.is_null());
+        assert!(last_error(log).contains("instanceName is NULL"));
+        let c = fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            null(),
+            resources.as_ptr(),
+            0,
+            0,
+            0,
+            0,
+            null(),
+            0,
+            env,
+            None,
+            null_mut(),
+        );
+        assert!(c.is_null(), "no logger: refused silently, no crash");
+        let c = fmi3InstantiateModelExchange(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            0,
+            0,
+            env,
+            Some(capture),
+        );
+        assert!(c.is_null());
+        assert!(last_error(log).contains("co-simulation only"));
+        let c = fmi3InstantiateScheduledExecution(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            0,
+            0,
+            env,
+            Some(capture),
+            null_mut(),
+            null_mut(),
+            null_mut(),
+        );
+        assert!(c.is_null());
+    }
+}
+
+/// Every function taking an instance answers fmi3Error for NULL, without touching anything.
+#[test]
+fn null_instance_is_an_error_everywhere() {
+    let mut state: FmuState = null_mut();
+    let mut n = 0usize;
+    let mut x = [0.0; 4];
+    // SAFETY: the instance is NULL, which each function must refuse before reading anything.
+    unsafe {
+        let c = null_mut();
+        fmi3FreeInstance(c);
+        for status in [
+            fmi3SetDebugLogging(c, 1, 0, null()),
+            fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0),
+            fmi3ExitInitializationMode(c),
+            fmi3EnterEventMode(c),
+            fmi3Terminate(c),
+            fmi3Reset(c),
+            fmi3GetFloat64(c, [1].as_ptr(), 1, x.as_mut_ptr(), 2),
+            fmi3SetFloat64(c, [1].as_ptr(), 1, x.as_ptr(), 2),
+            fmi3GetInt32(c, null(), 0, null_mut(), 0),
+            fmi3GetNumberOfVariableDependencies(c, 4, &mut n),
+            fmi3GetVariableDependencies(c, 4, null_mut(), null_mut(), null_mut(), null_mut(), 0),
+            fmi3GetFMUState(c, &mut state),
+            fmi3SetFMUState(c, state),
+            fmi3FreeFMUState(c, &mut state),
+            fmi3SerializedFMUStateSize(c, state, &mut n),
+            fmi3SerializeFMUState(c, state, null_mut(), 0),
+            fmi3DeserializeFMUState(c, null(), 0, &mut state),
+            fmi3GetOutputDerivatives(c, null(), 0, null(), null_mut(), 0),
+            fmi3DoStep(
+                c,
+                0.0,
+                0.1,
+                0,
+                null_mut(),
+                null_mut(),
+                null_mut(),
+                null_mut(),
+            ),
+            fmi3GetDirectionalDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0),
+            fmi3EnterConfigurationMode(c),
+            fmi3UpdateDiscreteStates(
+                c,
+                null_mut(),
+                null_mut(),
+                null_mut(),
+                null_mut(),
+                null_mut(),
+                null_mut(),
+            ),
+            fmi3SetTime(c, 0.0),
+            fmi3GetNumberOfContinuousStates(c, &mut n),
+        ] {
+            assert_eq!(status, Status::Error);
+        }
+    }
+}
+
+/// The unsupported functions answer fmi3Error with the reason, on a live instance too.
+#[test]
+fn unsupported_functions_say_why() {
+    let fixture = Fixture::new("unsupported");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    let mut n = 0usize;
+    // SAFETY: c is live until fmi3FreeInstance; the unsupported functions read no argument.
+    unsafe {
+        assert_eq!(
+            fmi3GetDirectionalDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0),
+            Status::Error
+        );
+        assert!(last_error(log).contains("providesDirectionalDerivatives is false"));
+        assert_eq!(
+            fmi3GetAdjointDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0),
+            Status::Error
+        );
+        assert_eq!(fmi3EnterConfigurationMode(c), Status::Error);
+        assert!(last_error(log).contains("structural parameters"));
+        assert_eq!(
+            fmi3GetIntervalDecimal(c, null(), 0, null_mut(), null_mut()),
+            Status::Error
+        );
+        assert!(last_error(log).contains("no clocks"));
+        assert_eq!(fmi3GetNumberOfContinuousStates(c, &mut n), Status::Error);
+        assert!(last_error(log).contains("co-simulation only"));
+        assert_eq!(fmi3ActivateModelPartition(c, 0, 0.0), Status::Error);
+        fmi3FreeInstance(c);
+    }
+}
+
+#[test]
+fn variable_dependencies_are_those_of_the_model_structure() {
+    let fixture = Fixture::new("dependencies");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    let count = |v: Variable| {
+        let mut n = usize::MAX;
+        // SAFETY: c is live; n is writable.
+        let status = unsafe { fmi3GetNumberOfVariableDependencies(c, vr(v), &mut n) };
+        assert_eq!(status, Status::Ok);
+        n
+    };
+    assert_eq!(count(Variable::P), 0);
+    assert_eq!(count(Variable::Pdot), 0);
+    assert_eq!(count(Variable::Force), 0);
+    assert_eq!(count(Variable::DryFrequency), 0);
+    assert_eq!(count(Variable::WetFrequency), M);
+    assert_eq!(count(Variable::AddedMass), M * M);
+    // p̈ = (a + A)⁻¹ (f − d ṗ − c p): every element on every element of f.
+    let n = count(Variable::Pddot);
+    assert_eq!(n, M * M);
+    let (mut dep, mut ind, mut ind_el, mut kind) = (
+        vec![0usize; n],
+        vec![0u32; n],
+        vec![0usize; n],
+        vec![0 as c_int; n],
+    );
+    // SAFETY: c is live; the four arrays have n elements.
+    unsafe {
+        let status = fmi3GetVariableDependencies(
+            c,
+            vr(Variable::Pddot),
+            dep.as_mut_ptr(),
+            ind.as_mut_ptr(),
+            ind_el.as_mut_ptr(),
+            kind.as_mut_ptr(),
+            n,
+        );
+        assert_eq!(status, Status::Ok);
+        assert_eq!(dep, vec![1, 1, 2, 2]);
+        assert_eq!(ind, vec![vr(Variable::Force); n]);
+        assert_eq!(ind_el, vec![1, 2, 1, 2]);
+        assert_eq!(kind, vec![5; n], "fmi3Dependent");
+        let status = fmi3GetVariableDependencies(
+            c,
+            vr(Variable::Pddot),
+            dep.as_mut_ptr(),
+            ind.as_mut_ptr(),
+            ind_el.as_mut_ptr(),
+            kind.as_mut_ptr(),
+            1,
+        );
+        assert_eq!(status, Status::Error);
+        assert!(last_error(log).contains("nDependencies = 1"));
+        assert_eq!(
+            fmi3GetNumberOfVariableDependencies(c, 99, &mut 0),
+            Status::Error
+        );
+        assert_eq!(
+            fmi3GetNumberOfVariableDependencies(c, 4, null_mut()),
+            Status::Error
+        );
+        fmi3FreeInstance(c);
+    }
+}
+
+fn get_state(c: InstanceHandle) -> FmuState {
+    let mut state: FmuState = null_mut();
+    // SAFETY: c is live; state is writable.
+    assert_eq!(unsafe { fmi3GetFMUState(c, &mut state) }, Status::Ok);
+    state
+}
+
+fn serialize(c: InstanceHandle, state: FmuState) -> Vec<u8> {
+    let mut size = 0usize;
+    // SAFETY: c and state are live; bytes has `size` elements.
+    unsafe {
+        assert_eq!(fmi3SerializedFMUStateSize(c, state, &mut size), Status::Ok);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            fmi3SerializeFMUState(c, state, bytes.as_mut_ptr(), size),
+            Status::Ok
+        );
+        assert_eq!(
+            fmi3SerializeFMUState(c, state, bytes.as_mut_ptr(), size - 1),
+            Status::Error
+        );
+        bytes
+    }
+}
+
+fn deserialize(c: InstanceHandle, bytes: &[u8]) -> (Status, FmuState) {
+    let mut state: FmuState = null_mut();
+    // SAFETY: bytes is valid for its length; state is writable.
+    let status = unsafe { fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut state) };
+    (status, state)
+}
+
+/// Rollback with get/set, and a serialized state continued in a fresh instance: the same
+/// trajectory to the bit. Stale, foreign and corrupt states are refused.
+#[test]
+fn fmu_state_round_trips() {
+    let fixture = Fixture::new("state");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    assert_eq!(set(c, &[Variable::Zeta], &[0.03, 0.01]), Status::Ok);
+    assert_eq!(enter(c, 0.0, None), Status::Ok);
+    // SAFETY: c is live.
+    assert_eq!(unsafe { fmi3ExitInitializationMode(c) }, Status::Ok);
+    assert_eq!(set(c, &[Variable::Force], &[10.0, 20.0]), Status::Ok);
+    let run = |c, t0: f64| {
+        let mut t = t0;
+        for _ in 0..20 {
+            assert_eq!(step(c, t, 0.05).0, Status::Ok, "{:?}", errors(log));
+            t += 0.05;
+        }
+        get(c, &outputs()).1
+    };
+    assert_eq!(step(c, 0.0, 0.5).0, Status::Ok);
+    let saved = get_state(c);
+    let bytes = serialize(c, saved);
+    let first = run(c, 0.5);
+    // SAFETY: c and saved are live.
+    assert_eq!(unsafe { fmi3SetFMUState(c, saved) }, Status::Ok);
+    assert_eq!(get(c, &[Variable::Time]).1, vec![0.5]);
+    assert_eq!(run(c, 0.5), first, "rollback");
+
+    // A fresh instance, in state Instantiated, continues from the deserialized state.
+    let log2 = new_log();
+    let c2 = fixture.instantiate(log2);
+    let (status, restored) = deserialize(c2, &bytes);
+    assert_eq!(status, Status::Ok);
+    // SAFETY: c2 and restored are live.
+    assert_eq!(unsafe { fmi3SetFMUState(c2, restored) }, Status::Ok);
+    assert_eq!(
+        get(c2, &[Variable::Force, Variable::Zeta]).1,
+        vec![10.0, 20.0, 0.03, 0.01]
+    );
+    assert_eq!(run(c2, 0.5), first, "deserialized");
+
+    // Corrupt bytes, and the state of the FMI 2.0 FMU of the same model, are refused.
+    let mut corrupt = bytes.clone();
+    corrupt.truncate(bytes.len() - 3);
+    assert_eq!(deserialize(c2, &corrupt).0, Status::Error);
+    let c_2 = fmi2::instantiate(&fixture);
+    fmi2::start(c_2, 0.0);
+    let mut s2 = null_mut();
+    let mut size = 0;
+    // SAFETY: c_2 is live; the buffers are writable.
+    let fmi2_bytes = unsafe {
+        fmi2::get_state(c_2, &mut s2);
+        fmi2::serialized_size(c_2, s2, &mut size);
+        let mut b = vec![0u8; size];
+        fmi2::serialize(c_2, s2, b.as_mut_ptr().cast(), size);
+        b
+    };
+    fmi2::free(c_2);
+    assert_eq!(deserialize(c2, &fmi2_bytes).0, Status::Error);
+    assert!(!errors(log2).is_empty());
+
+    // A state of another instance, a freed one, and NULL are refused, not dereferenced.
+    // SAFETY: the pointers are checked by the FMU before use.
+    unsafe {
+        assert_eq!(fmi3SetFMUState(c2, saved), Status::Error);
+        assert!(last_error(log2).contains("not a live state of this instance"));
+        let mut s = saved;
+        assert_eq!(fmi3FreeFMUState(c, &mut s), Status::Ok);
+        assert!(s.is_null());
+        assert_eq!(fmi3SetFMUState(c, saved), Status::Error);
+        assert_eq!(fmi3SetFMUState(c, null_mut()), Status::Error);
+        assert_eq!(fmi3GetFMUState(c, null_mut()), Status::Error);
+        fmi3FreeInstance(c);
+        fmi3FreeInstance(c2);
+    }
+}
