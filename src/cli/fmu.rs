@@ -1,4 +1,4 @@
-//! `wetmodes fmu MODEL.json -o NAME.fmu [--model-identifier ID] [--library PATH]`.
+//! `wetmodes fmu MODEL.json -o NAME.fmu [--fmi-version 2|3] [--model-identifier ID] [--library PATH]`.
 
 use std::path::PathBuf;
 
@@ -21,6 +21,10 @@ pub struct FmuArgs {
     /// build/fmu-library.sh: old glibc baseline, stripped), else libwetmodes.so next to it.
     #[arg(long)]
     library: Option<PathBuf>,
+    /// The FMI version of the archive: 2 (FMI 2.0, binaries/linux64/) or 3 (FMI 3.0, array
+    /// variables, binaries/x86_64-linux/). One archive holds one version: run twice for both.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    fmi_version: u8,
 }
 
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
@@ -53,10 +57,15 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
             path
         }
     };
-    packaging::write_fmu(&args.model, &args.output, &identifier, &library)?;
+    if args.fmi_version == 3 {
+        packaging::fmi3::write_fmu(&args.model, &args.output, &identifier, &library)?;
+    } else {
+        packaging::write_fmu(&args.model, &args.output, &identifier, &library)?;
+    }
     eprintln!(
-        "wrote {} (model identifier {identifier})",
-        args.output.display()
+        "wrote {} (FMI {}.0, model identifier {identifier})",
+        args.output.display(),
+        args.fmi_version
     );
     Ok(())
 }

@@ -20,6 +20,9 @@ use crate::fmi::types::LOG_CATEGORIES;
 use crate::fmi::variables::{Causality, Layout, UNITS, Variable};
 use crate::model::{Model, ModelError};
 
+/// FMI 3.0: modelDescription.xml and the archive.
+pub mod fmi3;
+
 /// Why an FMU could not be written; each variant names the file or item.
 #[derive(Debug, Error)]
 pub enum PackagingError {

@@ -1,0 +1,136 @@
+//! The FMI 3.0 packaging: the checked-in modelDescription/fmi3/*.xml of the bundled container
+//! ship are what the packager generates now (regenerate with `build/package-example.sh
+//! --update-model-description`), and the archive holds one version's description, the library
+//! under binaries/x86_64-linux/ and the model's bytes.
+
+use std::io::Read;
+use std::path::Path;
+use std::process::Command;
+
+use wetmodes::fmi::resources::guid;
+use wetmodes::model::Model;
+use wetmodes::packaging::fmi3::{model_description, write_fmu};
+
+#[test]
+fn checked_in_fmi3_model_descriptions_are_up_to_date() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("wetmodes-md3-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for condition in ["full-load", "ballast"] {
+        let id = format!("container_ship_{}", condition.replace('-', "_"));
+        let json = dir.join(format!("{id}.json"));
+        // The same generator invocation as build/package-example.sh.
+        let status = Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+            .args([
+                "example",
+                "container-ship",
+                "--condition",
+                condition,
+                "--mesh",
+                "paper",
+                "-o",
+            ])
+            .arg(&json)
+            .status()
+            .unwrap();
+        assert!(
+            status.success(),
+            "wetmodes example container-ship --condition {condition}"
+        );
+        let bytes = std::fs::read(&json).unwrap();
+        let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), &id).unwrap();
+        let generated = model_description(&model, &bytes, &id);
+        let file = root
+            .join("modelDescription")
+            .join("fmi3")
+            .join(format!("{id}.xml"));
+        let checked_in = std::fs::read_to_string(&file).unwrap_or_default();
+        assert!(
+            generated == checked_in,
+            "{} is out of date: run build/package-example.sh --update-model-description",
+            file.display()
+        );
+        let m = model.mode_count();
+        assert!(generated.contains(&format!("instantiationToken=\"{}\"", guid(&bytes))));
+        assert!(generated.contains(&format!("<Dimension start=\"{m}\"/>")));
+
+        let library = dir.join("libstand-in.so");
+        std::fs::write(&library, b"stand-in for the shared library").unwrap();
+        let fmu = dir.join(format!("{id}.fmu"));
+        write_fmu(&json, &fmu, &id, &library).unwrap();
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+        let mut names: Vec<String> = (0..archive.len())
+            .map(|i| archive.by_index(i).unwrap().name().unwrap().to_string())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            [
+                format!("binaries/x86_64-linux/{id}.so"),
+                "modelDescription.xml".to_string(),
+                "resources/model.json".to_string()
+            ]
+        );
+        let mut read = |name: &str| {
+            let mut out = Vec::new();
+            archive
+                .by_name(name)
+                .unwrap()
+                .read_to_end(&mut out)
+                .unwrap();
+            out
+        };
+        assert!(read("modelDescription.xml") == generated.as_bytes());
+        assert!(read("resources/model.json") == bytes);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The CLI writes one version per archive: 2 by default, 3 on request, nothing else.
+#[test]
+fn cli_fmi_version_selects_the_description() {
+    let dir = std::env::temp_dir().join(format!("wetmodes-cli3-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model =
+        wetmodes::example::bodies::floating_hemisphere_model(2.0, 4, &[(1, 0.8, 5000.0)]).unwrap();
+    let json = dir.join("hemisphere.json");
+    std::fs::write(&json, model.to_json()).unwrap();
+    let library = dir.join("libstand-in.so");
+    std::fs::write(&library, b"stand-in").unwrap();
+    for (version, expect) in [
+        (None, "fmiVersion=\"2.0\""),
+        (Some("3"), "fmiVersion=\"3.0\""),
+        (Some("2"), "fmiVersion=\"2.0\""),
+    ] {
+        let fmu = dir.join("h.fmu");
+        let mut command = Command::new(env!("CARGO_BIN_EXE_wetmodes"));
+        command
+            .arg("fmu")
+            .arg(&json)
+            .arg("-o")
+            .arg(&fmu)
+            .arg("--library")
+            .arg(&library);
+        if let Some(v) = version {
+            command.args(["--fmi-version", v]);
+        }
+        assert!(command.status().unwrap().success());
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+        let mut xml = String::new();
+        archive
+            .by_name("modelDescription.xml")
+            .unwrap()
+            .read_to_string(&mut xml)
+            .unwrap();
+        assert!(xml.contains(expect), "{version:?}");
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+        .arg("fmu")
+        .arg(&json)
+        .args(["-o", "x.fmu", "--fmi-version", "1"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--fmi-version"));
+    let _ = std::fs::remove_dir_all(dir);
+}
