@@ -742,7 +742,7 @@ impl Instance {
     }
 
     /// The serialized form of a snapshot: the simulator state (versioned, with
-    /// [`Self::identity`]), then the phase.
+    /// `identity`), then the phase.
     pub fn serialize(&self, snapshot: &Snapshot) -> Vec<u8> {
         let mut bytes = snapshot.state.to_bytes(&self.identity());
         bytes.push(snapshot.phase.code());

@@ -17,10 +17,10 @@ pub enum Status {
 }
 
 /// fmi3Boolean is C's `bool`. Received as a byte and compared with 0, so that a stray value
-/// from the importer is "true" rather than undefined behaviour (Rust's `bool` must be 0 or 1).
+/// from the importer is "true" rather than undefined behaviour (Rust's `bool` must be 0 or 1);
+/// written as 0 (the FMU never answers true).
 pub type Boolean = u8;
 pub const FALSE: Boolean = 0;
-pub const TRUE: Boolean = 1;
 
 /// fmi3DependencyKind values (an enum in C, int-sized).
 pub const DEPENDENT: c_int = 5;
