@@ -413,6 +413,12 @@ fn illegal_call_sequences_are_answered_with_error_and_a_message() {
         assert_eq!(step(c, 5.0, 0.1).0, Status::Error);
         assert!(last_error(log).contains("is not the FMU's time"));
         assert_eq!(step(c, 0.0, -0.1).0, Status::Error);
+        // A huge step does not widen the allowance for the communication point, and a refused
+        // step leaves the time where it was (found by the random test below; the FMI 2.0
+        // instance accepts the first and moves its time on the second).
+        assert_eq!(step(c, 5.0, 1e10).0, Status::Error);
+        assert_eq!(step(c, 5.0, 1e300).0, Status::Error);
+        assert_eq!(step(c, 0.0, 1e300), (Status::Error, 0.0));
         assert_eq!(step(c, 0.0, 0.1).0, Status::Ok);
         assert_eq!(fmi3Terminate(c), Status::Ok);
         assert_eq!(step(c, 0.1, 0.1).0, Status::Error);
@@ -916,4 +922,313 @@ fn fmu_state_round_trips() {
         fmi3FreeInstance(c);
         fmi3FreeInstance(c2);
     }
+}
+
+/// xorshift64*: small, seeded, reproducible.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    fn pick<T: Copy>(&mut self, items: &[T]) -> T {
+        items[self.below(items.len())]
+    }
+}
+
+/// The phases the shadow of the random test models.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Shadow {
+    Instantiated,
+    Init,
+    Step,
+    Terminated,
+}
+
+/// What a call must answer: OK, fmi3Error with a logged reason, or either (hostile values:
+/// huge but finite, after which the shadow no longer knows whether the motion stays finite).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Expect {
+    Legal,
+    Illegal,
+    Either,
+}
+
+/// What the shadow knows of an FMU state, to continue after restoring it.
+#[derive(Clone, Copy, Debug)]
+struct Record {
+    phase: Shadow,
+    time: f64,
+    stop: Option<f64>,
+    tainted: bool,
+}
+
+/// Random call sequences on one instance, with a shadow of its phase, time, stop time and FMU
+/// states saying which calls are legal. For every call: no fmi3Fatal (no panic), a legal call
+/// is answered fmi3OK, an illegal one fmi3Error with a message of that status in the log, and no
+/// fmi3OK comes with a non-finite output. CI runs 4000 calls (well under a second); more with
+///   WETMODES_FMI_CALLS=100000 WETMODES_FMI_SEED=7 cargo test --release --test fmi3_c_api random
+#[test]
+fn random_call_sequences_obey_the_rules() {
+    let number = |name: &str, default: u64| {
+        std::env::var(name)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    };
+    let calls = number("WETMODES_FMI_CALLS", 4000);
+    let mut rng = Rng(number("WETMODES_FMI_SEED", 1).wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let fixture = Fixture::new("random");
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    let mut now = Record {
+        phase: Shadow::Instantiated,
+        time: 0.0,
+        stop: None,
+        tainted: false,
+    };
+    let mut states: Vec<(FmuState, Record)> = Vec::new();
+    let mut failures = Vec::new();
+    let mut counts = [0u64; 3];
+    let bogus = &mut 0u64 as *mut u64 as FmuState;
+    for n in 0..calls {
+        log.lock().unwrap().clear();
+        let either_if = |tainted: bool, legal: bool| match (legal, tainted) {
+            (false, _) => Expect::Illegal,
+            (true, true) => Expect::Either,
+            (true, false) => Expect::Legal,
+        };
+        let mut outputs_read: Option<Vec<f64>> = None;
+        let (call, expect, status): (String, Expect, Status) = match rng.below(15) {
+            0 => {
+                let start = rng.pick(&[0.0, 1.0, f64::NAN]);
+                let stop = rng.pick(&[None, Some(start + 10.0), Some(start - 1.0)]);
+                let legal = now.phase == Shadow::Instantiated
+                    && start.is_finite()
+                    && stop.is_none_or(|s| s >= start);
+                let status = enter(c, start, stop);
+                if status == Status::Ok {
+                    now = Record {
+                        phase: Shadow::Init,
+                        time: start,
+                        stop,
+                        ..now
+                    };
+                }
+                (
+                    format!("enter({start}, {stop:?})"),
+                    either_if(now.tainted, legal),
+                    status,
+                )
+            }
+            1 => {
+                // SAFETY: c is live.
+                let status = unsafe { fmi3ExitInitializationMode(c) };
+                let legal = now.phase == Shadow::Init;
+                if status == Status::Ok {
+                    now.phase = Shadow::Step;
+                }
+                ("exit".into(), either_if(now.tainted, legal), status)
+            }
+            2 | 3 => {
+                let h = rng.pick(&[0.01, 0.1, 1.0, -0.1, 1e300]);
+                let t = rng.pick(&[now.time, now.time, now.time + 5.0]);
+                let hostile = h > 1e3;
+                let legal = now.phase == Shadow::Step
+                    && h > 0.0
+                    && t == now.time
+                    && now
+                        .stop
+                        .is_none_or(|s| now.time + h <= s + 1e-9 * (s.abs() + h));
+                let (status, last) = step(c, t, h);
+                if status == Status::Ok {
+                    now.time = last;
+                    now.tainted |= hostile;
+                }
+                let expect = if legal && hostile {
+                    Expect::Either
+                } else {
+                    either_if(now.tainted, legal)
+                };
+                (format!("step({t}, {h})"), expect, status)
+            }
+            4 => {
+                // SAFETY: c is live.
+                let status = unsafe { fmi3Terminate(c) };
+                let legal = now.phase == Shadow::Step;
+                if status == Status::Ok {
+                    now.phase = Shadow::Terminated;
+                }
+                ("terminate".into(), either_if(now.tainted, legal), status)
+            }
+            5 => {
+                // SAFETY: c is live.
+                let status = unsafe { fmi3Reset(c) };
+                now = Record {
+                    phase: Shadow::Instantiated,
+                    time: 0.0,
+                    stop: None,
+                    tainted: false,
+                };
+                ("reset".into(), Expect::Legal, status)
+            }
+            6 | 7 => {
+                let (status, values) = get(c, &outputs());
+                outputs_read = Some(values);
+                let legal = now.phase != Shadow::Instantiated;
+                ("get outputs".into(), either_if(now.tainted, legal), status)
+            }
+            8 => {
+                let value = rng.pick(&[1e3, -2e4, f64::NAN, 1e300]);
+                let legal = now.phase != Shadow::Terminated && value.is_finite();
+                let status = set(c, &[Variable::Force], &[value, -value]);
+                let expect = if legal && value.abs() > 1e10 {
+                    Expect::Either
+                } else {
+                    either_if(now.tainted, legal)
+                };
+                if status == Status::Ok && value.abs() > 1e10 {
+                    now.tainted = true;
+                }
+                (format!("set f = {value}"), expect, status)
+            }
+            9 => {
+                let value = rng.pick(&[0.05, 0.5, -1.0]);
+                let legal =
+                    matches!(now.phase, Shadow::Instantiated | Shadow::Init) && value >= 0.0;
+                let status = set(c, &[Variable::Zeta], &[value, value]);
+                (
+                    format!("set zeta = {value}"),
+                    either_if(now.tainted, legal),
+                    status,
+                )
+            }
+            10 => {
+                let mut state: FmuState = null_mut();
+                // SAFETY: c is live; state is writable.
+                let status = unsafe { fmi3GetFMUState(c, &mut state) };
+                if status == Status::Ok {
+                    states.push((state, now));
+                }
+                ("get state".into(), either_if(now.tainted, true), status)
+            }
+            11 => {
+                let pick =
+                    (!states.is_empty() && rng.below(4) != 0).then(|| rng.below(states.len()));
+                let state = pick.map_or(bogus, |k| states[k].0);
+                // SAFETY: c is live; the FMU checks the state pointer before any use.
+                let status = unsafe { fmi3SetFMUState(c, state) };
+                if let (Some(k), Status::Ok) = (pick, status) {
+                    now = states[k].1;
+                }
+                let tainted = pick.is_some_and(|k| states[k].1.tainted);
+                (
+                    "set state".into(),
+                    either_if(tainted, pick.is_some()),
+                    status,
+                )
+            }
+            12 if !states.is_empty() => {
+                let k = rng.below(states.len());
+                let (mut state, _) = states.swap_remove(k);
+                // SAFETY: c is live; state is a live state of c.
+                let status = unsafe { fmi3FreeFMUState(c, &mut state) };
+                ("free state".into(), Expect::Legal, status)
+            }
+            13 if !states.is_empty() => {
+                let k = rng.below(states.len());
+                let (state, record) = states[k];
+                let mut bytes = serialize(c, state);
+                let tamper = rng.below(3) == 0;
+                if tamper {
+                    let i = rng.below(bytes.len());
+                    bytes[i] ^= 0x5a;
+                }
+                let (status, restored) = deserialize(c, &bytes);
+                if status == Status::Ok {
+                    let record = if tamper {
+                        Record {
+                            tainted: true,
+                            ..record
+                        }
+                    } else {
+                        record
+                    };
+                    states.push((restored, record));
+                }
+                let expect = if tamper {
+                    Expect::Either
+                } else {
+                    Expect::Legal
+                };
+                (format!("deserialize (tampered: {tamper})"), expect, status)
+            }
+            14 => {
+                let order = rng.pick(&[1, 2, 3]);
+                let mut values = [0.0; M];
+                // SAFETY: c is live; one value reference and order, M values.
+                let status = unsafe {
+                    fmi3GetOutputDerivatives(
+                        c,
+                        [vr(Variable::Pdot)].as_ptr(),
+                        1,
+                        [order].as_ptr(),
+                        values.as_mut_ptr(),
+                        M,
+                    )
+                };
+                outputs_read = Some(values.to_vec());
+                let legal = matches!(now.phase, Shadow::Step | Shadow::Terminated) && order <= 2;
+                (
+                    format!("output derivative {order}"),
+                    either_if(now.tainted, legal),
+                    status,
+                )
+            }
+            _ => {
+                // SAFETY: c is live; the unsupported functions read no argument.
+                let status = unsafe { fmi3EnterEventMode(c) };
+                ("enter event mode".into(), Expect::Illegal, status)
+            }
+        };
+        // The reason of a refusal is logged with the refusal's status.
+        let logged = !errors(log).is_empty();
+        counts[expect as usize] += 1;
+        let ok = match expect {
+            Expect::Legal => status == Status::Ok,
+            Expect::Illegal => status == Status::Error && logged,
+            Expect::Either => status == Status::Ok || (status == Status::Error && logged),
+        };
+        if !ok {
+            failures.push(format!(
+                "call {n}: {call} in {now:?}: {expect:?} answered {status:?}, log {:?}",
+                log.lock().unwrap()
+            ));
+        }
+        if let (Some(values), Status::Ok) = (&outputs_read, status)
+            && values.iter().any(|v| !v.is_finite())
+        {
+            failures.push(format!("call {n}: {call} answered fmi3OK with {values:?}"));
+        }
+        if failures.len() > 5 {
+            break;
+        }
+    }
+    println!(
+        "{calls} calls: legal {}, illegal {}, either {}",
+        counts[0], counts[1], counts[2]
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+    assert!(
+        counts.iter().all(|&k| k > calls / 20),
+        "every kind of call was made: {counts:?}"
+    );
+    // SAFETY: c is live and not used afterwards.
+    unsafe { fmi3FreeInstance(c) };
 }

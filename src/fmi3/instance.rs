@@ -610,10 +610,12 @@ impl Instance {
             .simulator
             .as_mut()
             .expect("refresh built the simulator");
-        // As in FMI 2.0: the master's communication point is taken, within float noise.
-        let drift = (communication_point - simulator.time()).abs();
-        if drift > 1e-9 * (communication_point.abs() + step_size) {
-            let time = simulator.time();
+        // As in FMI 2.0, the master's communication point is taken, within float noise: that of
+        // a sum of steps grows with the time, not with this step (an allowance growing with the
+        // step would let a huge step start anywhere).
+        let time = simulator.time();
+        let drift = (communication_point - time).abs();
+        if drift > 1e-9 * communication_point.abs().max(time.abs()) {
             return self.error(&format!(
                 "{CALL}: currentCommunicationPoint {communication_point} s is not the FMU's time \
                  {time} s (restore an FMU state to go back)"
@@ -623,6 +625,11 @@ impl Instance {
             .set_time(communication_point)
             .and_then(|()| simulator.step(step_size));
         if let Err(e) = result {
+            // A refused step changes nothing: the motion stays (the simulator does not take a
+            // failed step), and so does the time the communication point set.
+            simulator
+                .set_time(time)
+                .expect("the time before the step is a valid time");
             return self.fail("fmi3DoStep: ", &e);
         }
         Status::Ok
