@@ -39,6 +39,17 @@ fn points_round_trip_and_are_optional() {
 }
 
 #[test]
+fn point_names_are_fmi_identifiers() {
+    use wetmodes::model::is_identifier;
+    for good in ["bow", "_x", "engine_2", "E"] {
+        assert!(is_identifier(good), "{good}");
+    }
+    for bad in ["", "2a", "a-b", "a.b", "a[1]", "é", "a b"] {
+        assert!(!is_identifier(bad), "{bad}");
+    }
+}
+
+#[test]
 fn bad_points_are_refused_with_the_point_named() {
     let two = vec![[0.0; 3]; 2];
     for (points, expected) in [
@@ -49,6 +60,25 @@ fn bad_points_are_refused_with_the_point_named() {
         (
             vec![point("a", two.clone(), None), point("a", two.clone(), None)],
             "two points are named \"a\"",
+        ),
+        (
+            vec![point("main engine", two.clone(), None)],
+            "point 0 is named \"main engine\", which is not usable in the FMU's variable names",
+        ),
+        (
+            vec![
+                point("a", two.clone(), None),
+                point("2nd", two.clone(), None),
+            ],
+            "point 1 is named \"2nd\", which is not usable",
+        ),
+        (
+            vec![point("bow.deck", two.clone(), None)],
+            "point 0 is named \"bow.deck\", which is not usable",
+        ),
+        (
+            vec![point("pdot", two.clone(), None)],
+            "point 0 is named \"pdot\", a name of the FMU's own variables",
         ),
         (
             vec![point("a", vec![[0.0; 3]], None)],

@@ -345,6 +345,16 @@ pub enum Invalid {
     GivenHydrostaticsForNewModes,
     #[error("point {point} has an empty name")]
     EmptyPointName { point: usize },
+    #[error(
+        "point {point} is named \"{name}\", which is not usable in the FMU's variable names \
+         (NAME.force[1], …): a name is a letter or _ followed by letters, digits or _"
+    )]
+    PointNameNotIdentifier { point: usize, name: String },
+    #[error(
+        "point {point} is named \"{name}\", a name of the FMU's own variables (f, p, pdot, \
+         pddot, rho, zeta, p_start, pdot_start, dry_frequency, wet_frequency, added_mass)"
+    )]
+    ReservedPointName { point: usize, name: String },
     #[error("two points are named \"{name}\"")]
     DuplicatePointName { name: String },
     #[error("point {point} (\"{name}\") has a non-finite position {position:?}")]

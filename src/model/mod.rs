@@ -24,7 +24,7 @@ pub use error::{Invalid, ModelError, ModelErrorKind};
 pub use mass_properties::{Hydrostatics, MassProperties};
 pub use mesh::{Mesh, Panel};
 pub use modes::DryMode;
-pub use points::Point;
+pub use points::{Point, RESERVED_POINT_NAMES, is_identifier};
 
 /// The value of the `format` field of a model file.
 pub const FORMAT: &str = "wetmodes-model";

@@ -5,11 +5,40 @@ use serde::{Deserialize, Serialize};
 
 use super::error::Invalid;
 
+/// The names of the FMU's own variables (f[i], p[i], …, added_mass[i,j]): a point named so would
+/// make `NAME.force[1]` clash with them under FMI's structured naming convention.
+/// `fmi::variables` tests that every one of its non-point variables has a base name listed here.
+pub const RESERVED_POINT_NAMES: [&str; 11] = [
+    "f",
+    "p",
+    "pdot",
+    "pddot",
+    "rho",
+    "zeta",
+    "p_start",
+    "pdot_start",
+    "dry_frequency",
+    "wet_frequency",
+    "added_mass",
+];
+
+/// Whether `name` is an FMI 2.0 structured-name identifier (§2.2.9, variableNamingConvention
+/// "structured": `nondigit { digit | nondigit }` with nondigit `_` or an ASCII letter), so that
+/// `NAME.force[1]` is a valid structured variable name.
+pub fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
 /// A named point: its position and, per dry mode, its displacement and optionally its rotation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Point {
-    /// A name unique among the model's points.
+    /// A name unique among the model's points, an identifier ([`is_identifier`]) and none of
+    /// [`RESERVED_POINT_NAMES`]: the FMU's port variables are `NAME.force[1]`, ….
     pub name: String,
     /// Position [x, y, z] in m.
     pub position: [f64; 3],
@@ -20,14 +49,26 @@ pub struct Point {
     pub rotation: Option<Vec<[f64; 3]>>,
 }
 
-/// Checks the points against `modes` dry modes: names non-empty and unique, every number
-/// finite, one shape (and rotation) vector per mode.
+/// Checks the points against `modes` dry modes: names non-empty, identifiers, not reserved and
+/// unique, every number finite, one shape (and rotation) vector per mode.
 pub(super) fn validate(points: &[Point], modes: usize) -> Result<(), Invalid> {
     let mut names = std::collections::HashSet::new();
     for (i, point) in points.iter().enumerate() {
         let name = || point.name.clone();
         if point.name.trim().is_empty() {
             return Err(Invalid::EmptyPointName { point: i });
+        }
+        if !is_identifier(&point.name) {
+            return Err(Invalid::PointNameNotIdentifier {
+                point: i,
+                name: name(),
+            });
+        }
+        if RESERVED_POINT_NAMES.contains(&point.name.as_str()) {
+            return Err(Invalid::ReservedPointName {
+                point: i,
+                name: name(),
+            });
         }
         if !names.insert(point.name.as_str()) {
             return Err(Invalid::DuplicatePointName { name: name() });
