@@ -18,6 +18,15 @@
 //! system [q, q̇, g, ġ], which is exact for any step size, ω = 0 (rigid-body modes) and any ζ ≥ 0
 //! (under-, critically and over-damped alike). The propagators are cached per step size, so a
 //! fixed-step run costs a few multiplications per mode and step.
+//!
+//! Points (the model's `points`): a force F_P (N) and, where the point has rotations, a moment
+//! M_P (N·m) at a point P add the generalized force u_r(P)·F_P + θ_r(P)·M_P to dry mode r, with
+//! u_r(P), θ_r(P) the point's displacement and rotation per unit p_r. The point loads are one
+//! vector l (per point in the model's order: F_P, then M_P if it has rotations) and
+//! f_total = f + B l with B the M × n matrix whose column k is the mode vector of load component
+//! k. The motion of the same components, the displacement u(P) = Σ_r u_r(P) p_r (m) and the
+//! rotation θ(P) (rad), is Bᵀ p: loads and motions are power conjugates. Point loads have rates
+//! like f, and f_total is linear over a step when f and l are, so they are stepped as exactly.
 
 use std::sync::Arc;
 
@@ -25,7 +34,7 @@ use nalgebra::{DMatrix, DVector, Matrix4};
 use thiserror::Error;
 
 use crate::bem;
-use crate::model::Model;
+use crate::model::{Model, Point};
 use crate::wet;
 
 /// Why a simulator could not be built or driven: each variant names the item and the value.
@@ -91,6 +100,27 @@ pub enum DynamicsError {
     HydrostaticStiffnessShape { shape: (usize, usize), modes: usize },
     #[error("the hydrostatic stiffness matrix has non-finite entries")]
     NonFiniteHydrostaticStiffness,
+    /// A point's `shape` or `rotation` list of the wrong length (`what` says which).
+    #[error("point \"{name}\" has {vectors} {what} vectors for {modes} modes")]
+    PointModes {
+        name: String,
+        what: &'static str,
+        vectors: usize,
+        modes: usize,
+    },
+    /// A point load vector (`point load`, `point load rate`) of the wrong length.
+    #[error("the {name} vector has {values} values for {components} point load components")]
+    PointLoadLength {
+        name: &'static str,
+        values: usize,
+        components: usize,
+    },
+    #[error("point \"{name}\" has a non-finite {what} in mode {mode}")]
+    NonFinitePoint {
+        name: String,
+        what: &'static str,
+        mode: usize,
+    },
     /// A step whose result would not be finite; the simulation stays where it was.
     #[error(
         "the step from t = {time} s by {h} s leaves the range of floating-point numbers \
@@ -116,6 +146,10 @@ pub struct Structure {
     /// C_h at the reference density, N·m (zero without hydrostatic restoring).
     hydrostatic_stiffness: DMatrix<f64>,
     reference_density: f64,
+    /// The points where loads act and motions are read.
+    points: Vec<Point>,
+    /// B (M × n): column k is the mode vector of point load component k (see the module doc).
+    point_loads: DMatrix<f64>,
 }
 
 impl Structure {
@@ -154,7 +188,74 @@ impl Structure {
             hydrostatic_stiffness: DMatrix::zeros(m, m),
             added_mass,
             reference_density,
+            points: Vec::new(),
+            point_loads: DMatrix::zeros(m, 0),
         })
+    }
+
+    /// The structure with `points` where forces (and, where a point has rotations, moments) act
+    /// and motions are read; every point needs one shape (and rotation) vector per mode.
+    pub fn with_points(mut self, points: Vec<Point>) -> Result<Structure, DynamicsError> {
+        let m = self.mode_count();
+        let mut columns = Vec::new();
+        for point in &points {
+            let lists = [
+                ("shape", Some(&point.shape)),
+                ("rotation", point.rotation.as_ref()),
+            ];
+            for (what, list) in lists {
+                let Some(list) = list else { continue };
+                if list.len() != m {
+                    return Err(DynamicsError::PointModes {
+                        name: point.name.clone(),
+                        what,
+                        vectors: list.len(),
+                        modes: m,
+                    });
+                }
+                if let Some(r) = list.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
+                    return Err(DynamicsError::NonFinitePoint {
+                        name: point.name.clone(),
+                        what,
+                        mode: r + 1,
+                    });
+                }
+                for axis in 0..3 {
+                    columns.push(DVector::from_iterator(m, list.iter().map(|v| v[axis])));
+                }
+            }
+        }
+        self.point_loads = if columns.is_empty() {
+            DMatrix::zeros(m, 0)
+        } else {
+            DMatrix::from_columns(&columns)
+        };
+        self.points = points;
+        Ok(self)
+    }
+
+    /// The points, in the order of the point load vector.
+    pub fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    /// The number n of point load components: 3 per point, 6 for a point with rotations.
+    pub fn point_load_count(&self) -> usize {
+        self.point_loads.ncols()
+    }
+
+    /// The generalized forces B l (N·m) of the point loads `loads` (n values: per point F_P in
+    /// N, then M_P in N·m if it has rotations), into `out` (M values).
+    pub fn point_generalized_force(&self, loads: &[f64], out: &mut [f64]) {
+        project(&self.point_loads, loads, out);
+    }
+
+    /// The point motions Bᵀ x (per point the displacement, then the rotation if it has
+    /// rotations) of the principal coordinates, rates or accelerations `x`.
+    pub fn point_motion(&self, x: &[f64]) -> Vec<f64> {
+        (self.point_loads.tr_mul(&DVector::from_column_slice(x)))
+            .as_slice()
+            .to_vec()
     }
 
     /// The structure with the hydrostatic restoring C_h (M×M, N·m, symmetric) at the reference
@@ -187,7 +288,8 @@ impl Structure {
     }
 
     /// Computes the added mass of the model's dry modes in its fluid by the BEM, and its
-    /// hydrostatic restoring ([`crate::hydrostatics::generalized_restoring`]).
+    /// hydrostatic restoring ([`crate::hydrostatics::generalized_restoring`]); with the
+    /// model's points.
     pub fn from_model(model: &Model, options: &bem::Options) -> Result<Structure, DynamicsError> {
         let restoring = crate::hydrostatics::generalized_restoring(model)
             .map_err(DynamicsError::Hydrostatics)?;
@@ -199,7 +301,8 @@ impl Structure {
             added.matrix,
             model.fluid.density,
         )?
-        .with_hydrostatic_stiffness(restoring)
+        .with_hydrostatic_stiffness(restoring)?
+        .with_points(model.points.clone())
     }
 
     /// Number of dry modes M.
@@ -387,12 +490,16 @@ pub struct State {
     pub force: Vec<f64>,
     /// Their rate ḟ (N·m/s), held over the following steps.
     pub force_rate: Vec<f64>,
+    /// The point loads l (N, N·m; see the module doc) at `time`.
+    pub point_load: Vec<f64>,
+    /// Their rate l̇, held over the following steps.
+    pub point_load_rate: Vec<f64>,
 }
 
 /// First bytes of a serialized [`State`].
 const STATE_MAGIC: &[u8] = b"wetmodes-state\0";
 /// Version of the serialized [`State`] layout.
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 impl State {
     /// Serializes the state, tagged with `identity` (the FMU's guid), in a versioned
@@ -405,6 +512,7 @@ impl State {
         out.extend_from_slice(&(identity.len() as u64).to_le_bytes());
         out.extend_from_slice(identity.as_bytes());
         out.extend_from_slice(&(m as u64).to_le_bytes());
+        out.extend_from_slice(&(self.point_load.len() as u64).to_le_bytes());
         out.push(u8::from(self.motion.is_some()));
         let mut put = |values: &[f64]| {
             for v in values {
@@ -417,6 +525,8 @@ impl State {
         put(&self.parameters.pdot_start);
         put(&self.force);
         put(&self.force_rate);
+        put(&self.point_load);
+        put(&self.point_load_rate);
         if let Some((q, qdot)) = &self.motion {
             put(q);
             put(qdot);
@@ -447,6 +557,7 @@ impl State {
             });
         }
         let m = reader.length()?;
+        let n = reader.length()?;
         let has_motion = match reader.take(1)?[0] {
             0 => false,
             1 => true,
@@ -464,6 +575,8 @@ impl State {
         };
         let force = reader.f64s(m)?;
         let force_rate = reader.f64s(m)?;
+        let point_load = reader.f64s(n)?;
+        let point_load_rate = reader.f64s(n)?;
         let motion = if has_motion {
             Some((reader.f64s(m)?, reader.f64s(m)?))
         } else {
@@ -475,6 +588,8 @@ impl State {
             motion,
             force,
             force_rate,
+            point_load,
+            point_load_rate,
         };
         state.check(m)?;
         Ok((state, reader.bytes))
@@ -489,6 +604,15 @@ impl State {
         if !self.time.is_finite() {
             return Err(DynamicsError::Time { time: self.time });
         }
+        if self.point_load_rate.len() != self.point_load.len() {
+            return Err(DynamicsError::PointLoadLength {
+                name: "point load rate",
+                values: self.point_load_rate.len(),
+                components: self.point_load.len(),
+            });
+        }
+        check_finite("point load", &self.point_load)?;
+        check_finite("point load rate", &self.point_load_rate)?;
         let mut vectors = vec![("f", &self.force), ("df/dt", &self.force_rate)];
         if let Some((q, qdot)) = &self.motion {
             vectors.extend([("q", q), ("q̇", qdot)]);
@@ -557,6 +681,21 @@ impl<'a> Reader<'a> {
     }
 }
 
+/// out = matrix · x without allocating: out += x_i · (column i), contiguous and free of a serial
+/// reduction, so it vectorizes.
+fn project(matrix: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
+    out.fill(0.0);
+    if matrix.nrows() == 0 {
+        return;
+    }
+    let columns = matrix.as_slice().chunks_exact(matrix.nrows());
+    for (column, &f) in columns.zip(x) {
+        for (g, a) in out.iter_mut().zip(column) {
+            *g += a * f;
+        }
+    }
+}
+
 /// Integrates (a + A) p̈ + d ṗ + c p = f from a start state, exactly for piecewise-linear forces.
 #[derive(Clone, Debug)]
 pub struct Simulator {
@@ -568,7 +707,12 @@ pub struct Simulator {
     qdot: Vec<f64>,
     force: Vec<f64>,
     force_rate: Vec<f64>,
-    /// g = Φᵀ f and ġ = Φᵀ ḟ.
+    /// The point loads l and their rates l̇ (see the module doc).
+    point_load: Vec<f64>,
+    point_load_rate: Vec<f64>,
+    /// Scratch for f + B l (M values), so that no step allocates for it.
+    total: Vec<f64>,
+    /// g = Φᵀ (f + B l) and ġ = Φᵀ (ḟ + B l̇).
     modal_force: Vec<f64>,
     modal_force_rate: Vec<f64>,
     /// (h as bits, one propagator per wet mode), most recent last.
@@ -596,6 +740,7 @@ impl Simulator {
             .to_vec();
         check_finite("the wet coordinates q = Φᵀ(a+A) p_start", &q)?;
         check_finite("the wet rates q̇ = Φᵀ(a+A) ṗ_start", &qdot)?;
+        let n = structure.point_load_count();
         Ok(Simulator {
             structure,
             parameters,
@@ -605,6 +750,9 @@ impl Simulator {
             qdot,
             force: vec![0.0; m],
             force_rate: vec![0.0; m],
+            point_load: vec![0.0; n],
+            point_load_rate: vec![0.0; n],
+            total: vec![0.0; m],
             modal_force: vec![0.0; m],
             modal_force_rate: vec![0.0; m],
             propagators: Vec::new(),
@@ -667,7 +815,7 @@ impl Simulator {
     pub fn set_force(&mut self, force: &[f64]) -> Result<(), DynamicsError> {
         self.check_vector("f", force)?;
         self.force.copy_from_slice(force);
-        Self::project(&self.wet.shapes_transposed, force, &mut self.modal_force);
+        self.project_force();
         Ok(())
     }
 
@@ -675,12 +823,117 @@ impl Simulator {
     pub fn set_force_rate(&mut self, force_rate: &[f64]) -> Result<(), DynamicsError> {
         self.check_vector("df/dt", force_rate)?;
         self.force_rate.copy_from_slice(force_rate);
-        Self::project(
-            &self.wet.shapes_transposed,
-            force_rate,
+        self.project_force_rate();
+        Ok(())
+    }
+
+    /// The point loads l (per point F_P in N, then M_P in N·m if it has rotations) at the
+    /// current time.
+    pub fn point_load(&self) -> &[f64] {
+        &self.point_load
+    }
+
+    /// Sets the point loads l at the current time (n values, see [`Simulator::point_load`]).
+    pub fn set_point_load(&mut self, load: &[f64]) -> Result<(), DynamicsError> {
+        self.check_point_load("point load", load)?;
+        self.point_load.copy_from_slice(load);
+        self.project_force();
+        Ok(())
+    }
+
+    /// Sets the rate l̇ (N/s, N·m/s) with which the point loads vary linearly over the
+    /// following steps.
+    pub fn set_point_load_rate(&mut self, rate: &[f64]) -> Result<(), DynamicsError> {
+        self.check_point_load("point load rate", rate)?;
+        self.point_load_rate.copy_from_slice(rate);
+        self.project_force_rate();
+        Ok(())
+    }
+
+    /// Sets f, ḟ, l and l̇ at once (all checked before any is taken), projecting each of the two
+    /// totals once: what an FMU does when a master has set its inputs.
+    pub fn set_inputs(
+        &mut self,
+        force: &[f64],
+        force_rate: &[f64],
+        load: &[f64],
+        load_rate: &[f64],
+    ) -> Result<(), DynamicsError> {
+        self.check_vector("f", force)?;
+        self.check_vector("df/dt", force_rate)?;
+        self.check_point_load("point load", load)?;
+        self.check_point_load("point load rate", load_rate)?;
+        self.force.copy_from_slice(force);
+        self.force_rate.copy_from_slice(force_rate);
+        self.point_load.copy_from_slice(load);
+        self.point_load_rate.copy_from_slice(load_rate);
+        self.project_force();
+        self.project_force_rate();
+        Ok(())
+    }
+
+    /// The point motions (per point the displacement in m, then the rotation in rad if it has
+    /// rotations) differentiated `order` times (s⁻ᵏ), exact like [`Simulator::p_derivative`].
+    pub fn point_motion(&self, order: usize) -> Vec<f64> {
+        self.structure.point_motion(&self.p_derivative(order))
+    }
+
+    fn check_point_load(&self, name: &'static str, values: &[f64]) -> Result<(), DynamicsError> {
+        if values.len() != self.point_load.len() {
+            return Err(DynamicsError::PointLoadLength {
+                name,
+                values: values.len(),
+                components: self.point_load.len(),
+            });
+        }
+        check_finite(name, values)
+    }
+
+    /// g = Φᵀ (f + B l) from the current f and l.
+    fn project_force(&mut self) {
+        Self::total_force(
+            &self.structure,
+            &self.wet,
+            &self.force,
+            &self.point_load,
+            &mut self.total,
+            &mut self.modal_force,
+        );
+    }
+
+    /// ġ = Φᵀ (ḟ + B l̇) from the current rates.
+    fn project_force_rate(&mut self) {
+        Self::total_force(
+            &self.structure,
+            &self.wet,
+            &self.force_rate,
+            &self.point_load_rate,
+            &mut self.total,
             &mut self.modal_force_rate,
         );
-        Ok(())
+    }
+
+    /// out = Φᵀ (f + B l), with `total` as scratch for f + B l. Without point loads (n = 0, or
+    /// all of l zero) this is Φᵀ f exactly, as it was before points existed; and f + B l is
+    /// formed before Φᵀ so that a point load and its generalized force B l given as f lead to
+    /// the same g bit for bit.
+    fn total_force(
+        structure: &Structure,
+        wet: &WetModes,
+        force: &[f64],
+        load: &[f64],
+        total: &mut [f64],
+        out: &mut [f64],
+    ) {
+        if load.iter().all(|&l| l == 0.0) {
+            Self::project(&wet.shapes_transposed, force, out);
+            return;
+        }
+        structure.point_generalized_force(load, total);
+        for (t, f) in total.iter_mut().zip(force) {
+            *t += f;
+        }
+        Self::project(&wet.shapes_transposed, total, out);
     }
 
     fn check_vector(&self, name: &'static str, values: &[f64]) -> Result<(), DynamicsError> {
@@ -701,16 +954,9 @@ impl Simulator {
         Ok(())
     }
 
-    /// g = Φᵀ f into `out` without allocating, from `transposed` = Φᵀ: g += f_i · (column i of
-    /// Φᵀ), contiguous and free of a serial reduction, so it vectorizes.
+    /// g = Φᵀ f into `out` without allocating (see [`project`]).
     fn project(transposed: &DMatrix<f64>, force: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-        let columns = transposed.as_slice().chunks_exact(transposed.nrows());
-        for (column, &f) in columns.zip(force) {
-            for (g, a) in out.iter_mut().zip(column) {
-                *g += a * f;
-            }
-        }
+        project(transposed, force, out);
     }
 
     /// Moves the clock to `time` (s) without changing the motion: a master's communication
@@ -760,16 +1006,33 @@ impl Simulator {
         check_finite("q", &q).map_err(overflow)?;
         check_finite("q̇", &qdot).map_err(overflow)?;
         let ramped = self.force_rate.iter().any(|&r| r != 0.0);
+        let load_ramped = self.point_load_rate.iter().any(|&r| r != 0.0);
         let mut force = self.force.clone();
+        // Cloned only when it changes: a step without rates allocates nothing for the points.
+        let mut point_load = load_ramped.then(|| self.point_load.clone());
         let mut modal_force = self.modal_force.clone();
-        if ramped {
+        if ramped || load_ramped {
             for (f, r) in force.iter_mut().zip(&self.force_rate) {
                 *f += r * h;
             }
+            if let Some(load) = &mut point_load {
+                for (l, r) in load.iter_mut().zip(&self.point_load_rate) {
+                    *l += r * h;
+                }
+            }
+            let load = point_load.as_deref().unwrap_or(&self.point_load);
             // Projected afresh rather than advanced, so that the modal force is a function of
             // the state alone and a restored state continues bit for bit.
-            Self::project(&self.wet.shapes_transposed, &force, &mut modal_force);
+            Self::total_force(
+                &self.structure,
+                &self.wet,
+                &force,
+                load,
+                &mut self.total,
+                &mut modal_force,
+            );
             check_finite("f", &force).map_err(overflow)?;
+            check_finite("point load", load).map_err(overflow)?;
             check_finite("Φᵀf", &modal_force).map_err(overflow)?;
         }
         let time = self.time + h;
@@ -779,6 +1042,9 @@ impl Simulator {
         self.q = q;
         self.qdot = qdot;
         self.force = force;
+        if let Some(load) = point_load {
+            self.point_load = load;
+        }
         self.modal_force = modal_force;
         self.time = time;
         Ok(())
@@ -852,6 +1118,8 @@ impl Simulator {
             motion: Some((self.q.clone(), self.qdot.clone())),
             force: self.force.clone(),
             force_rate: self.force_rate.clone(),
+            point_load: self.point_load.clone(),
+            point_load_rate: self.point_load_rate.clone(),
         }
     }
 
@@ -877,8 +1145,12 @@ impl Simulator {
         check_finite("q", q)?;
         check_finite("q̇", qdot)?;
         self.set_time(state.time)?;
-        self.set_force(&state.force)?;
-        self.set_force_rate(&state.force_rate)?;
+        self.set_inputs(
+            &state.force,
+            &state.force_rate,
+            &state.point_load,
+            &state.point_load_rate,
+        )?;
         self.q.clone_from(q);
         self.qdot.clone_from(qdot);
         Ok(())
