@@ -10,7 +10,7 @@ use crate::dynamics::{DynamicsError, MAX_ZETA, Parameters, Simulator, State, Str
 
 use super::resources::BundledModel;
 use super::types::{Category, Logger, Status};
-use super::variables::{Causality, Layout, Variable};
+use super::variables::{Causality, Layout, Quantity, Variable};
 
 /// The states of §4.2.4 (plus Fatal, after which nothing is allowed).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,7 +106,11 @@ pub struct Instance {
     stop_time: Option<f64>,
     force: Vec<f64>,
     force_rate: Vec<f64>,
-    /// The simulator does not have `force`/`force_rate` yet.
+    /// The point loads (the point force and moment inputs) and their rates, in the order of
+    /// [`Layout::point_component`].
+    point_load: Vec<f64>,
+    point_load_rate: Vec<f64>,
+    /// The simulator does not have the inputs and their rates yet.
     inputs_changed: bool,
     structure: Option<Arc<Structure>>,
     simulator: Option<Simulator>,
@@ -128,9 +132,13 @@ impl Instance {
             p_start: vec![0.0; m],
             pdot_start: vec![0.0; m],
         };
+        let layout = Layout::with_points(m, &bundled.model.points);
+        let n = layout.point_component_count();
         Instance {
             logger,
-            layout: Layout::new(m),
+            point_load: vec![0.0; n],
+            point_load_rate: vec![0.0; n],
+            layout,
             phase: Phase::Instantiated,
             parameters: defaults.clone(),
             defaults,
@@ -289,6 +297,8 @@ impl Instance {
         self.stop_time = None;
         self.force = vec![0.0; m];
         self.force_rate = vec![0.0; m];
+        self.point_load.fill(0.0);
+        self.point_load_rate.fill(0.0);
         self.inputs_changed = false;
         self.simulator = None;
         self.parameters_changed = false;
@@ -392,8 +402,12 @@ impl Instance {
         let mut simulator = Simulator::new(structure, self.parameters.clone(), self.start_time)
             .map_err(|e| self.fail("cannot start the simulation: ", &e))?;
         simulator
-            .set_force(&self.force)
-            .and_then(|()| simulator.set_force_rate(&self.force_rate))
+            .set_inputs(
+                &self.force,
+                &self.force_rate,
+                &self.point_load,
+                &self.point_load_rate,
+            )
             .map_err(|e| self.fail("", &e))?;
         self.progress(&format!(
             "wet modes for rho = {} kg/m3 computed in {:.6} s: {} Hz",
@@ -419,9 +433,12 @@ impl Instance {
         }
         if self.inputs_changed {
             let simulator = self.simulator.as_mut().expect("checked above");
-            let result = simulator
-                .set_force(&self.force)
-                .and_then(|()| simulator.set_force_rate(&self.force_rate));
+            let result = simulator.set_inputs(
+                &self.force,
+                &self.force_rate,
+                &self.point_load,
+                &self.point_load_rate,
+            );
             result.map_err(|e| self.fail("", &e))?;
             self.inputs_changed = false;
         }
@@ -454,8 +471,10 @@ impl Instance {
         if computed_available && let Err(s) = self.refresh() {
             return s;
         }
-        // p, ṗ, p̈ are computed at most once per call, and only if asked for.
+        // p, ṗ, p̈ and the point motions are computed at most once per call, and only if asked
+        // for.
         let mut motion: [Option<Vec<f64>>; 3] = [None, None, None];
+        let mut point_motion: [Option<Vec<f64>>; 3] = [None, None, None];
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             let variable = match self.variable("fmi2GetReal", vr) {
                 Ok(v) => v,
@@ -463,6 +482,13 @@ impl Instance {
             };
             let known = match variable {
                 Variable::Force(i) => Some(self.force[i]),
+                Variable::Point {
+                    quantity: Quantity::Force | Quantity::Moment,
+                    ..
+                } => self
+                    .layout
+                    .point_component(variable)
+                    .map(|c| self.point_load[c]),
                 Variable::Rho => Some(self.parameters.rho),
                 Variable::Zeta(i) => Some(self.parameters.zeta[i]),
                 Variable::PStart(i) => Some(self.parameters.p_start[i]),
@@ -481,19 +507,27 @@ impl Instance {
                         .map_or(f64::NAN, |s| s.dry_frequencies_hz()[i]),
                     Variable::WetFrequency(j) => sim.wet_frequencies_hz()[j],
                     Variable::AddedMass(i, j) => sim.added_mass()[(i, j)],
+                    Variable::Point { quantity, .. } => {
+                        let order = quantity.motion_order().expect("inputs are answered above");
+                        let c = self
+                            .layout
+                            .point_component(variable)
+                            .expect("a point variable");
+                        point_motion[order].get_or_insert_with(|| sim.point_motion(order))[c]
+                    }
                     _ => unreachable!("the settable variables are answered above"),
                 },
                 _ => {
                     return self.error(&format!(
                         "fmi2GetReal: {} is computed in fmi2EnterInitializationMode and not \
                          available in state {:?}",
-                        variable.name(),
+                        self.layout.name(variable),
                         self.phase
                     ));
                 }
             };
             if !value.is_finite() {
-                return self.non_finite("fmi2GetReal", &variable.name(), *value);
+                return self.non_finite("fmi2GetReal", &self.layout.name(variable), *value);
             }
         }
         Status::Ok
@@ -519,7 +553,7 @@ impl Instance {
             if !value.is_finite() {
                 return self.error(&format!(
                     "fmi2SetReal: {} = {value} rejected (not a finite number)",
-                    variable.name()
+                    self.layout.name(variable)
                 ));
             }
             let causality = variable.causality();
@@ -527,7 +561,7 @@ impl Instance {
                 Causality::Output | Causality::CalculatedParameter => {
                     return self.error(&format!(
                         "fmi2SetReal: {} is a{} {} and cannot be set",
-                        variable.name(),
+                        self.layout.name(variable),
                         if causality == Causality::Output {
                             "n"
                         } else {
@@ -537,13 +571,16 @@ impl Instance {
                     ));
                 }
                 Causality::Input if !inputs_settable => {
-                    return self.illegal(&format!("fmi2SetReal of input {}", variable.name()));
+                    return self.illegal(&format!(
+                        "fmi2SetReal of input {}",
+                        self.layout.name(variable)
+                    ));
                 }
                 Causality::Parameter if !parameters_settable => {
                     return self.error(&format!(
                         "fmi2SetReal: {} is a fixed parameter; it can only be set before \
                          fmi2ExitInitializationMode (state is {:?})",
-                        variable.name(),
+                        self.layout.name(variable),
                         self.phase
                     ));
                 }
@@ -567,6 +604,14 @@ impl Instance {
             match variable {
                 Variable::Force(i) => {
                     self.force[i] = value;
+                    self.inputs_changed = true;
+                }
+                Variable::Point { .. } => {
+                    let c = self
+                        .layout
+                        .point_component(variable)
+                        .expect("a point variable");
+                    self.point_load[c] = value;
                     self.inputs_changed = true;
                 }
                 Variable::Rho => self.set_parameter(|p| p.rho = value),
@@ -607,26 +652,38 @@ impl Instance {
                 Ok(v) => v,
                 Err(s) => return s,
             };
-            let Variable::Force(i) = variable else {
-                return self.error(&format!("{CALL}: {} is not an input", variable.name()));
-            };
+            if variable.causality() != Causality::Input {
+                return self.error(&format!(
+                    "{CALL}: {} is not an input",
+                    self.layout.name(variable)
+                ));
+            }
             if order != 1 {
                 return self.error(&format!(
                     "{CALL}: derivative order {order} of {} is not supported (the force is \
                      interpolated linearly: order 1 only)",
-                    variable.name()
+                    self.layout.name(variable)
                 ));
             }
             if !value.is_finite() {
                 return self.error(&format!(
                     "{CALL}: d{}/dt = {value} rejected (not a finite number)",
-                    variable.name()
+                    self.layout.name(variable)
                 ));
             }
-            accepted.push((i, value));
+            accepted.push((variable, value));
         }
-        for (i, value) in accepted {
-            self.force_rate[i] = value;
+        for (variable, value) in accepted {
+            match variable {
+                Variable::Force(i) => self.force_rate[i] = value,
+                _ => {
+                    let c = self
+                        .layout
+                        .point_component(variable)
+                        .expect("the inputs are f and the point loads");
+                    self.point_load_rate[c] = value;
+                }
+            }
             self.inputs_changed = true;
         }
         Status::Ok
@@ -664,8 +721,14 @@ impl Instance {
                 Variable::P(_) => 0,
                 Variable::Pdot(_) => 1,
                 Variable::Pddot(_) => 2,
+                Variable::Point { quantity, .. } if quantity.motion_order().is_some() => {
+                    quantity.motion_order().expect("checked")
+                }
                 other => {
-                    return self.error(&format!("{CALL}: {} is not an output", other.name()));
+                    return self.error(&format!(
+                        "{CALL}: {} is not an output",
+                        self.layout.name(other)
+                    ));
                 }
             };
             let Some(k) = usize::try_from(order)
@@ -674,15 +737,27 @@ impl Instance {
             else {
                 return self.error(&format!(
                     "{CALL}: order {order} of {} is outside 1..={MAX_OUTPUT_DERIVATIVE_ORDER}",
-                    variable.name()
+                    self.layout.name(variable)
                 ));
             };
-            let (Variable::P(i) | Variable::Pdot(i) | Variable::Pddot(i)) = variable else {
-                unreachable!("outputs only, checked above");
+            *value = match variable {
+                Variable::P(i) | Variable::Pdot(i) | Variable::Pddot(i) => {
+                    sim.p_derivative(base + k)[i]
+                }
+                _ => {
+                    let c = self
+                        .layout
+                        .point_component(variable)
+                        .expect("outputs only, checked above");
+                    sim.point_motion(base + k)[c]
+                }
             };
-            *value = sim.p_derivative(base + k)[i];
             if !value.is_finite() {
-                return self.non_finite(CALL, &format!("d^{k}/dt^{k} {}", variable.name()), *value);
+                return self.non_finite(
+                    CALL,
+                    &format!("d^{k}/dt^{k} {}", self.layout.name(variable)),
+                    *value,
+                );
             }
         }
         Status::Ok
@@ -741,7 +816,13 @@ impl Instance {
         // derivatives set for it (otherwise a rate sent once would be applied forever).
         self.force.copy_from_slice(simulator.force());
         self.force_rate.fill(0.0);
+        self.point_load.copy_from_slice(simulator.point_load());
+        let ramped = self.point_load_rate.iter().any(|&r| r != 0.0);
+        self.point_load_rate.fill(0.0);
         if let Err(e) = simulator.set_force_rate(&self.force_rate) {
+            return self.fail("fmi2DoStep: ", &e);
+        }
+        if ramped && let Err(e) = simulator.set_point_load_rate(&self.point_load_rate) {
             return self.fail("fmi2DoStep: ", &e);
         }
         Status::Ok
@@ -767,6 +848,8 @@ impl Instance {
                 motion: None,
                 force: self.force.clone(),
                 force_rate: self.force_rate.clone(),
+                point_load: self.point_load.clone(),
+                point_load_rate: self.point_load_rate.clone(),
             },
         };
         Ok(Snapshot {
@@ -785,6 +868,13 @@ impl Instance {
                 "fmi2SetFMUstate: the state has {} modes, this FMU {}",
                 state.force.len(),
                 self.layout.mode_count()
+            ));
+        }
+        if state.point_load.len() != self.layout.point_component_count() {
+            return self.error(&format!(
+                "fmi2SetFMUstate: the state has {} point load components, this FMU {}",
+                state.point_load.len(),
+                self.layout.point_component_count()
             ));
         }
         match &state.motion {
@@ -825,6 +915,8 @@ impl Instance {
         self.parameters = state.parameters.clone();
         self.force.clone_from(&state.force);
         self.force_rate.clone_from(&state.force_rate);
+        self.point_load.clone_from(&state.point_load);
+        self.point_load_rate.clone_from(&state.point_load_rate);
         self.inputs_changed = false;
         self.parameters_changed = false;
         self.phase = snapshot.phase;
@@ -861,6 +953,13 @@ impl Instance {
                 self.layout.mode_count()
             )));
         }
+        if state.point_load.len() != self.layout.point_component_count() {
+            return Err(fail(format!(
+                "the state has {} point load components, this FMU {}",
+                state.point_load.len(),
+                self.layout.point_component_count()
+            )));
+        }
         Ok(Snapshot { phase, state })
     }
 }
@@ -894,10 +993,13 @@ fn status_of(error: &DynamicsError) -> Status {
         | E::Hydrostatics(_)
         | E::HydrostaticStiffnessShape { .. }
         | E::NonFiniteHydrostaticStiffness
+        | E::PointModes { .. }
+        | E::NonFinitePoint { .. }
         | E::StepMap { .. } => Status::Error,
         // Parameters, inputs and times the master set.
         E::Density { .. }
         | E::Length { .. }
+        | E::PointLoadLength { .. }
         | E::NonFinite { .. }
         | E::Zeta { .. }
         | E::StartTime { .. }
