@@ -62,7 +62,33 @@ pub fn rigid_body_modes(mesh: &Mesh, properties: &MassProperties) -> Vec<DryMode
     modes
 }
 
-/// The model with the six rigid-body modes of its `mass_properties` appended after its modes,
+/// The displacements (m) and rotations (rad) per unit principal coordinate of the six rigid-body
+/// modes of a body with `properties` at `position`: a point's rows for the modes of
+/// [`rigid_body_modes`].
+pub fn rigid_body_point_motion(
+    position: [f64; 3],
+    properties: &MassProperties,
+) -> ([[f64; 3]; 6], [[f64; 3]; 6]) {
+    let (_, axes) = properties.principal_axes();
+    let g = properties.centre_of_gravity;
+    let r = [position[0] - g[0], position[1] - g[1], position[2] - g[2]];
+    let mut shape = [[0.0; 3]; 6];
+    let mut rotation = [[0.0; 3]; 6];
+    for k in 0..3 {
+        shape[k][k] = 1.0;
+        let a = axes[k];
+        shape[3 + k] = [
+            a[1] * r[2] - a[2] * r[1],
+            a[2] * r[0] - a[0] * r[2],
+            a[0] * r[1] - a[1] * r[0],
+        ];
+        rotation[3 + k] = a;
+    }
+    (shape, rotation)
+}
+
+/// The model with the six rigid-body modes of its `mass_properties` appended after its modes
+/// (its points get their motions in them, [`rigid_body_point_motion`]),
 /// and with `hydrostatics` set to `restoring` (true: computed from the wetted surface; false:
 /// none). `source` names the model in errors: it must have mass properties, no mode already
 /// named like a rigid-body mode, and no given hydrostatic matrix (which would not cover the new
@@ -85,6 +111,13 @@ pub fn with_rigid_body_modes(
     }
     let mut out = model.clone();
     out.modes.extend(rigid_body_modes(&model.mesh, properties));
+    for point in &mut out.points {
+        let (shape, rotation) = rigid_body_point_motion(point.position, properties);
+        point.shape.extend(shape);
+        if let Some(r) = &mut point.rotation {
+            r.extend(rotation);
+        }
+    }
     out.hydrostatics = if restoring {
         Hydrostatics::FromSurface
     } else {

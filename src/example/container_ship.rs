@@ -9,6 +9,7 @@
 //! - [`dry_modes`]: the beam modes as displacements of the mesh nodes.
 //! - [`paper`]: the paper's Tables 3 and 4 and the comparison with them.
 //! - [`rigid_body`]: the mass properties from the beam's mass, for the rigid-body modes.
+//! - [`points`]: the named points of the FMU's ports (engine, stern tube, bridge, bow, midship).
 //!
 //! The full-load condition floats at the design draught of 10 m (where the hull's displacement
 //! equals its weight, 31 593 t); the ballast condition (20 783.5 t) floats at the even-keel
@@ -21,6 +22,7 @@ pub mod hydrostatics;
 pub mod loading;
 pub mod mesh;
 pub mod paper;
+pub mod points;
 pub mod rigid_body;
 
 pub use loading::Condition;
@@ -171,6 +173,12 @@ pub fn generate(condition: Condition, density: MeshDensity) -> Result<Model, Gen
             "generated container ship",
             Some(rigid_body::mass_properties(&beam, draught)),
             crate::model::Hydrostatics::None,
+        )
+    })
+    .and_then(|model| {
+        model.with_points(
+            "generated container ship",
+            points::points(&beam, &modes, draught),
         )
     })
     .map_err(GenerateError::Model)
