@@ -58,5 +58,8 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         "wrote {} (model identifier {identifier})",
         args.output.display()
     );
+    for path in packaging::osp::write_beside(&args.model, &args.output, &identifier)? {
+        eprintln!("wrote {} (OSP-IS ports)", path.display());
+    }
     Ok(())
 }

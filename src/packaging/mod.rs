@@ -5,6 +5,8 @@
 //! bytes the user gave, whose digest is the guid ([`crate::fmi::resources::guid`]). Entries are
 //! deflated, with a fixed timestamp, so that the same inputs give the same archive.
 
+pub mod osp;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -17,7 +19,7 @@ use zip::write::SimpleFileOptions;
 use crate::fmi::MAX_OUTPUT_DERIVATIVE_ORDER;
 use crate::fmi::resources::{MODEL_FILE, guid};
 use crate::fmi::types::LOG_CATEGORIES;
-use crate::fmi::variables::{Causality, Layout, UNITS, Variable};
+use crate::fmi::variables::{Causality, Layout, POINT_UNIT_RADIANS, POINT_UNITS, UNITS, Variable};
 use crate::model::{Model, ModelError};
 
 /// Why an FMU could not be written; each variant names the file or item.
@@ -96,7 +98,7 @@ pub fn model_identifier_from(name: &str) -> String {
 
 /// The generated modelDescription.xml of `model`, read from the file bytes `model_bytes`.
 pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &str) -> String {
-    let layout = Layout::new(model.mode_count());
+    let layout = Layout::with_points(model.mode_count(), &model.points);
     let mode_names: Vec<String> = model.modes.iter().map(|m| m.name.clone()).collect();
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     let io = "writing XML into memory cannot fail";
@@ -141,12 +143,21 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
 
     w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))
         .expect(io);
-    for (name, [kg, m, s]) in UNITS {
+    // The modal units always (as before points existed), the point units where they are used.
+    let used: std::collections::HashSet<&str> = layout.variables().map(|v| v.unit()).collect();
+    let units = UNITS.iter().map(|&(name, e)| (name, e, 0)).chain(
+        POINT_UNITS
+            .iter()
+            .zip(POINT_UNIT_RADIANS)
+            .filter(|((name, _), _)| used.contains(name))
+            .map(|(&(name, e), rad)| (name, e, rad)),
+    );
+    for (name, [kg, m, s], rad) in units {
         w.write_event(Event::Start(
             BytesStart::new("Unit").with_attributes([("name", name)]),
         ))
         .expect(io);
-        let exponents: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s)]
+        let exponents: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
             .into_iter()
             .filter(|(_, e)| *e != 0)
             .map(|(k, e)| (k, e.to_string()))
@@ -184,7 +195,7 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     w.write_event(Event::Start(BytesStart::new("ModelVariables")))
         .expect(io);
     for variable in layout.variables() {
-        let name = variable.name();
+        let name = layout.name(variable);
         let vr = layout.value_reference(variable).to_string();
         let text = variable.description(&mode_names);
         let causality = variable.causality();
@@ -204,6 +215,7 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
             | Variable::Zeta(_)
             | Variable::PStart(_)
             | Variable::PdotStart(_) => Some(0.0),
+            Variable::Point { .. } if variable.causality() == Causality::Input => Some(0.0),
             _ => None,
         };
         let start = start.map(|s| s.to_string());
@@ -220,8 +232,12 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
 
     // ModelStructure: indices are 1-based positions, i.e. value reference + 1.
     let index = |v: Variable| (layout.value_reference(v) + 1).to_string();
-    let m = model.mode_count();
-    let forces: Vec<String> = (0..m).map(|i| index(Variable::Force(i))).collect();
+    // The inputs: f and the point forces and moments.
+    let forces: Vec<String> = layout
+        .variables()
+        .filter(|v| v.causality() == Causality::Input)
+        .map(index)
+        .collect();
     let forces = forces.join(" ");
     w.write_event(Event::Start(BytesStart::new("ModelStructure")))
         .expect(io);
@@ -232,12 +248,18 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
         .filter(|v| v.causality() == Causality::Output)
         .collect();
     for &v in &outputs {
-        // p and ṗ are states (no direct feedthrough); p̈ depends on every force.
-        let dependencies = if matches!(v, Variable::Pddot(_)) {
-            forces.as_str()
-        } else {
-            ""
-        };
+        // p and ṗ are states (no direct feedthrough), and so are the point displacements,
+        // velocities, rotations and angular velocities; p̈ and the point accelerations depend on
+        // every input.
+        let accelerates = matches!(
+            v,
+            Variable::Pddot(_)
+                | Variable::Point {
+                    quantity: crate::fmi::variables::Quantity::Acceleration,
+                    ..
+                }
+        );
+        let dependencies = if accelerates { forces.as_str() } else { "" };
         let i = index(v);
         w.write_event(Event::Empty(BytesStart::new("Unknown").with_attributes([
             ("index", i.as_str()),
