@@ -93,3 +93,39 @@ def model_dry():
     a = [m[2] for m in MODES]
     c = [(2 * math.pi * m[1]) ** 2 * m[2] for m in MODES]
     return a, c
+
+
+# The barge's points for the port tests (test_ports.py): (name, position, rotations). The
+# rotations are those of a beam's plane sections, [0, -dw/dx, dv/dx] of the modes' vertical w(x)
+# and lateral v(x) deflection.
+POINTS = [("engine", (-6.0, 0.0, 0.0), True), ("bow", (10.0, 0.0, 0.0), False)]
+SLOPES = [
+    lambda x: [0.0, 0.0, 0.0],
+    lambda x: [0.0, math.pi / LENGTH * math.sin(math.pi * x / LENGTH), 0.0],
+    lambda x: [0.0, 0.0, -math.pi / LENGTH * math.sin(math.pi * x / LENGTH)],
+]
+
+
+def barge_points():
+    points = []
+    for name, (x, y, z), rotations in POINTS:
+        point = {"name": name, "position": [x, y, z], "shape": [m[3](x, y, z) for m in MODES]}
+        if rotations:
+            point["rotation"] = [slope(x) for slope in SLOPES]
+        points.append(point)
+    return points
+
+
+@pytest.fixture(scope="session")
+def ported_fmu_path(tmp_path_factory, fmu_path):
+    """The barge with its points as an FMU (built after fmu_path, which builds the binaries);
+    `wetmodes fmu` writes barge_ports_OspModelDescription.xml beside it."""
+    folder = tmp_path_factory.mktemp("ported")
+    model = barge_model()
+    model["name"] = "barge_ports"
+    model["points"] = barge_points()
+    path = folder / "barge_ports.json"
+    path.write_text(json.dumps(model))
+    fmu = folder / "barge_ports.fmu"
+    subprocess.run([str(TARGET / "wetmodes"), "fmu", str(path), "-o", str(fmu)], check=True)
+    return str(fmu)
