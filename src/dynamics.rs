@@ -696,6 +696,17 @@ fn project(matrix: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
     }
 }
 
+/// A step computed aside, taken only if all of it is finite (its buffers are kept, so that a step
+/// allocates nothing).
+#[derive(Clone, Debug)]
+struct Next {
+    q: Vec<f64>,
+    qdot: Vec<f64>,
+    force: Vec<f64>,
+    point_load: Vec<f64>,
+    modal_force: Vec<f64>,
+}
+
 /// Integrates (a + A) p̈ + d ṗ + c p = f from a start state, exactly for piecewise-linear forces.
 #[derive(Clone, Debug)]
 pub struct Simulator {
@@ -712,6 +723,8 @@ pub struct Simulator {
     point_load_rate: Vec<f64>,
     /// Scratch for f + B l (M values), so that no step allocates for it.
     total: Vec<f64>,
+    /// Scratch for the step computed aside.
+    next: Next,
     /// g = Φᵀ (f + B l) and ġ = Φᵀ (ḟ + B l̇).
     modal_force: Vec<f64>,
     modal_force_rate: Vec<f64>,
@@ -753,6 +766,13 @@ impl Simulator {
             point_load: vec![0.0; n],
             point_load_rate: vec![0.0; n],
             total: vec![0.0; m],
+            next: Next {
+                q: vec![0.0; m],
+                qdot: vec![0.0; m],
+                force: vec![0.0; m],
+                point_load: vec![0.0; n],
+                modal_force: vec![0.0; m],
+            },
             modal_force: vec![0.0; m],
             modal_force_rate: vec![0.0; m],
             propagators: Vec::new(),
@@ -926,7 +946,12 @@ impl Simulator {
         out: &mut [f64],
     ) {
         if load.iter().all(|&l| l == 0.0) {
-            Self::project(&wet.shapes_transposed, force, out);
+            if force.iter().all(|&f| f == 0.0) {
+                // Φᵀ 0, which the projection would give as +0.0 too.
+                out.fill(0.0);
+            } else {
+                Self::project(&wet.shapes_transposed, force, out);
+            }
             return;
         }
         structure.point_generalized_force(load, total);
@@ -979,8 +1004,7 @@ impl Simulator {
         let propagators = &self.propagators[slot].1;
         // The step is computed aside and taken only if everything it leads to is finite: a
         // step that overflows fails and leaves the simulation where it was.
-        let mut q = self.q.clone();
-        let mut qdot = self.qdot.clone();
+        let next = &mut self.next;
         for (j, prop) in propagators.iter().enumerate() {
             let x = [
                 self.q[j],
@@ -989,8 +1013,8 @@ impl Simulator {
                 self.modal_force_rate[j],
             ];
             let [r0, r1] = &prop.rows;
-            q[j] = r0[0] * x[0] + r0[1] * x[1] + r0[2] * x[2] + r0[3] * x[3];
-            qdot[j] = r1[0] * x[0] + r1[1] * x[1] + r1[2] * x[2] + r1[3] * x[3];
+            next.q[j] = r0[0] * x[0] + r0[1] * x[1] + r0[2] * x[2] + r0[3] * x[3];
+            next.qdot[j] = r1[0] * x[0] + r1[1] * x[1] + r1[2] * x[2] + r1[3] * x[3];
         }
         let time = self.time;
         let overflow = |e: DynamicsError| match e {
@@ -1003,49 +1027,43 @@ impl Simulator {
             },
             other => other,
         };
-        check_finite("q", &q).map_err(overflow)?;
-        check_finite("q̇", &qdot).map_err(overflow)?;
-        let ramped = self.force_rate.iter().any(|&r| r != 0.0);
-        let load_ramped = self.point_load_rate.iter().any(|&r| r != 0.0);
-        let mut force = self.force.clone();
-        // Cloned only when it changes: a step without rates allocates nothing for the points.
-        let mut point_load = load_ramped.then(|| self.point_load.clone());
-        let mut modal_force = self.modal_force.clone();
-        if ramped || load_ramped {
-            for (f, r) in force.iter_mut().zip(&self.force_rate) {
-                *f += r * h;
+        check_finite("q", &next.q).map_err(overflow)?;
+        check_finite("q̇", &next.qdot).map_err(overflow)?;
+        let ramped = self.force_rate.iter().any(|&r| r != 0.0)
+            || self.point_load_rate.iter().any(|&r| r != 0.0);
+        if ramped {
+            for ((n, f), r) in next.force.iter_mut().zip(&self.force).zip(&self.force_rate) {
+                *n = f + r * h;
             }
-            if let Some(load) = &mut point_load {
-                for (l, r) in load.iter_mut().zip(&self.point_load_rate) {
-                    *l += r * h;
-                }
+            let loads = next.point_load.iter_mut().zip(&self.point_load);
+            for ((n, l), r) in loads.zip(&self.point_load_rate) {
+                *n = l + r * h;
             }
-            let load = point_load.as_deref().unwrap_or(&self.point_load);
             // Projected afresh rather than advanced, so that the modal force is a function of
             // the state alone and a restored state continues bit for bit.
             Self::total_force(
                 &self.structure,
                 &self.wet,
-                &force,
-                load,
+                &next.force,
+                &next.point_load,
                 &mut self.total,
-                &mut modal_force,
+                &mut next.modal_force,
             );
-            check_finite("f", &force).map_err(overflow)?;
-            check_finite("point load", load).map_err(overflow)?;
-            check_finite("Φᵀf", &modal_force).map_err(overflow)?;
+            check_finite("f", &next.force).map_err(overflow)?;
+            check_finite("point load", &next.point_load).map_err(overflow)?;
+            check_finite("Φᵀf", &next.modal_force).map_err(overflow)?;
         }
         let time = self.time + h;
         if !time.is_finite() {
             return Err(DynamicsError::Time { time });
         }
-        self.q = q;
-        self.qdot = qdot;
-        self.force = force;
-        if let Some(load) = point_load {
-            self.point_load = load;
+        std::mem::swap(&mut self.q, &mut next.q);
+        std::mem::swap(&mut self.qdot, &mut next.qdot);
+        if ramped {
+            std::mem::swap(&mut self.force, &mut next.force);
+            std::mem::swap(&mut self.point_load, &mut next.point_load);
+            std::mem::swap(&mut self.modal_force, &mut next.modal_force);
         }
-        self.modal_force = modal_force;
         self.time = time;
         Ok(())
     }

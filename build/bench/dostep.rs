@@ -2,6 +2,9 @@
 //!
 //! 1. The cost of one fmi2DoStep (fixed step, constant force) for M = 12 and M = 24 modes, and
 //!    with the force and its derivative set before every step (a coupled co-simulation).
+//!    With the 5 points of the bundled container ship (12 modes, coarse mesh: the step's cost
+//!    does not depend on the mesh): without inputs set, with all 30 point forces and moments
+//!    set before every step, and with their derivatives too.
 //! 2. The time from fmi2Instantiate to the end of fmi2ExitInitializationMode (BEM + wet modes)
 //!    for the model file named by `WETMODES_BENCH_MODEL` (the bundled container ship, see
 //!    build/package-example.sh), or else for a floating hemisphere of the paper's size
@@ -15,9 +18,10 @@ use std::ptr::null_mut;
 use std::time::Instant;
 
 use wetmodes::example::bodies::floating_hemisphere_model;
+use wetmodes::example::container_ship::{self, Condition, MeshDensity};
 use wetmodes::fmi::resources::guid;
 use wetmodes::fmi::types::{CallbackFunctions, Status};
-use wetmodes::fmi::variables::{Layout, Variable};
+use wetmodes::fmi::variables::{Causality, Layout, Variable};
 use wetmodes::fmi::*;
 
 /// Writes `bytes` as resources/model.json under a fresh temporary folder; returns the URI.
@@ -120,6 +124,69 @@ fn bench_dostep(modes: usize) {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+fn bench_points() {
+    let model =
+        container_ship::generate(Condition::FullLoad, MeshDensity::Coarse).expect("the ship");
+    let bytes = model.to_json().into_bytes();
+    let (dir, uri) = resources("points", &bytes);
+    let (c, init) = start(&bytes, &uri);
+    let layout = Layout::with_points(model.mode_count(), &model.points);
+    let loads: Vec<u32> = layout
+        .variables()
+        .filter(|v| matches!(v, Variable::Point { .. }) && v.causality() == Causality::Input)
+        .map(|v| layout.value_reference(v))
+        .collect();
+    let k = loads.len();
+    let values: Vec<f64> = (0..k).map(|i| 1.0e3 * (i as f64 + 1.0)).collect();
+    let orders = vec![1; k];
+    let h = 0.01;
+    let n = 200_000;
+    let time = |body: &mut dyn FnMut(f64)| {
+        let t0 = Instant::now();
+        for _ in 0..n {
+            body(h);
+        }
+        t0.elapsed().as_secs_f64() / n as f64
+    };
+    let mut t = 0.0;
+    // SAFETY: c is live; arrays have `k` elements.
+    unsafe {
+        // Warm-up: propagators for h computed and cached.
+        assert_eq!(fmi2DoStep(c, t, h, 1), Status::Ok);
+        t += h;
+        let fixed = time(&mut |h| {
+            fmi2DoStep(c, t, h, 1);
+            t += h;
+        });
+        let set = time(&mut |h| {
+            fmi2SetReal(c, loads.as_ptr(), k, values.as_ptr());
+            fmi2DoStep(c, t, h, 1);
+            t += h;
+        });
+        let ramped = time(&mut |h| {
+            fmi2SetReal(c, loads.as_ptr(), k, values.as_ptr());
+            fmi2SetRealInputDerivatives(c, loads.as_ptr(), k, orders.as_ptr(), values.as_ptr());
+            fmi2DoStep(c, t, h, 1);
+            t += h;
+        });
+        assert_eq!(fmi2DoStep(c, t, h, 1), Status::Ok, "the runs ended well");
+        println!(
+            "container ship, M = {} modes, {} points ({k} point loads): fmi2DoStep {:.0} ns \
+             (no inputs set); SetReal of the {k} point loads + DoStep {:.0} ns; with \
+             SetRealInputDerivatives too {:.0} ns; Instantiate..ExitInitializationMode {init:.3} s \
+             ({} panels)",
+            model.mode_count(),
+            model.points.len(),
+            fixed * 1e9,
+            set * 1e9,
+            ramped * 1e9,
+            model.mesh.panels.len()
+        );
+        fmi2FreeInstance(c);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 fn bench_initialization(path: &Path) {
     let bytes = std::fs::read(path).expect("WETMODES_BENCH_MODEL is readable");
     let (dir, uri) = resources("model", &bytes);
@@ -144,6 +211,7 @@ fn main() {
     for modes in [12, 24] {
         bench_dostep(modes);
     }
+    bench_points();
     let given = std::env::var_os("WETMODES_BENCH_MODEL");
     let path = match &given {
         Some(path) => PathBuf::from(path),

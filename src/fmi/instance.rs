@@ -814,16 +814,23 @@ impl Instance {
         // The inputs held after the step are the extrapolated ones, f(tc + h). An input
         // derivative holds for the step it was given for: the next step interpolates only with
         // derivatives set for it (otherwise a rate sent once would be applied forever).
-        self.force.copy_from_slice(simulator.force());
-        self.force_rate.fill(0.0);
-        self.point_load.copy_from_slice(simulator.point_load());
-        let ramped = self.point_load_rate.iter().any(|&r| r != 0.0);
-        self.point_load_rate.fill(0.0);
-        if let Err(e) = simulator.set_force_rate(&self.force_rate) {
-            return self.fail("fmi2DoStep: ", &e);
-        }
-        if ramped && let Err(e) = simulator.set_point_load_rate(&self.point_load_rate) {
-            return self.fail("fmi2DoStep: ", &e);
+        // Without rates (the simulator has the instance's, refresh gave them) nothing changed.
+        let ramped = self.force_rate.iter().any(|&r| r != 0.0)
+            || self.point_load_rate.iter().any(|&r| r != 0.0);
+        if ramped {
+            self.force.copy_from_slice(simulator.force());
+            self.point_load.copy_from_slice(simulator.point_load());
+            self.force_rate.fill(0.0);
+            self.point_load_rate.fill(0.0);
+            let result = simulator.set_inputs(
+                &self.force,
+                &self.force_rate,
+                &self.point_load,
+                &self.point_load_rate,
+            );
+            if let Err(e) = result {
+                return self.fail("fmi2DoStep: ", &e);
+            }
         }
         Status::Ok
     }
