@@ -177,7 +177,7 @@ fn point_motions_are_the_mode_shapes_times_the_coordinates() {
             let lists = [Some(&point.shape), point.rotation.as_ref()];
             for list in lists.into_iter().flatten() {
                 for axis in 0..3 {
-                    want.push((0..3).map(|r| list[r][axis] * p[r]).sum::<f64>());
+                    want.push(list.iter().zip(&p).map(|(v, p)| v[axis] * p).sum::<f64>());
                 }
             }
         }
@@ -270,7 +270,7 @@ fn one_mode_driven_at_a_point_follows_the_closed_form() {
             worst = worst.max((rates[3 + i] - theta[i] * v).abs() / (theta[i] * tm / c).abs());
         }
         // The load is the ramp's value, as the FMU reports its inputs after a step.
-        assert!((sim.point_load()[4] - (-1.0 * t)).abs() <= 1e-12 * t);
+        assert!((sim.point_load()[4] + t).abs() <= 1e-12 * t);
     }
     println!("ramped moment: max relative error {worst:e}");
     assert!(worst < 1e-11, "ramped moment: max relative error {worst}");

@@ -85,8 +85,8 @@ fn generalized(model: &Model, load: &[f64]) -> Vec<f64> {
             .flatten()
         {
             for axis in 0..3 {
-                for (r, f) in f.iter_mut().enumerate() {
-                    *f += list[r][axis] * load[k];
+                for (f, vector) in f.iter_mut().zip(list) {
+                    *f += vector[axis] * load[k];
                 }
                 k += 1;
             }
