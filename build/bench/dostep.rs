@@ -141,12 +141,21 @@ fn bench_points() {
     let orders = vec![1; k];
     let h = 0.01;
     let n = 200_000;
+    // The mean over n steps, and the best mean of a batch of 1000: a loaded machine only ever
+    // adds time (preemption, cache misses after a switch), so the best batch is the figure
+    // closest to the step's own cost, the mean what a loaded machine gives.
     let time = |body: &mut dyn FnMut(f64)| {
+        let batch = 1000;
+        let mut best = f64::INFINITY;
         let t0 = Instant::now();
-        for _ in 0..n {
-            body(h);
+        for _ in 0..n / batch {
+            let b0 = Instant::now();
+            for _ in 0..batch {
+                body(h);
+            }
+            best = best.min(b0.elapsed().as_secs_f64() / batch as f64);
         }
-        t0.elapsed().as_secs_f64() / n as f64
+        (t0.elapsed().as_secs_f64() / n as f64, best)
     };
     let mut t = 0.0;
     // SAFETY: c is live; arrays have `k` elements.
@@ -171,15 +180,18 @@ fn bench_points() {
         });
         assert_eq!(fmi2DoStep(c, t, h, 1), Status::Ok, "the runs ended well");
         println!(
-            "container ship, M = {} modes, {} points ({k} point loads): fmi2DoStep {:.0} ns \
-             (no inputs set); SetReal of the {k} point loads + DoStep {:.0} ns; with \
-             SetRealInputDerivatives too {:.0} ns; Instantiate..ExitInitializationMode {init:.3} s \
-             ({} panels)",
+            "container ship, M = {} modes, {} points ({k} point loads), mean (best batch of \
+             1000): fmi2DoStep {:.0} ns ({:.0}) (no inputs set); SetReal of the {k} point loads \
+             + DoStep {:.0} ns ({:.0}); with SetRealInputDerivatives too {:.0} ns ({:.0}); \
+             Instantiate..ExitInitializationMode {init:.3} s ({} panels)",
             model.mode_count(),
             model.points.len(),
-            fixed * 1e9,
-            set * 1e9,
-            ramped * 1e9,
+            fixed.0 * 1e9,
+            fixed.1 * 1e9,
+            set.0 * 1e9,
+            set.1 * 1e9,
+            ramped.0 * 1e9,
+            ramped.1 * 1e9,
             model.mesh.panels.len()
         );
         fmi2FreeInstance(c);
