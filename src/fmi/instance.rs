@@ -98,6 +98,9 @@ pub struct Instance {
     pub logger: Logger,
     bundled: BundledModel,
     layout: Layout,
+    /// The layout's variables by value reference (a lookup per element of every fmi2SetReal
+    /// and fmi2GetReal, where decoding the value reference each time showed in the profile).
+    variables: Vec<Variable>,
     phase: Phase,
     defaults: Parameters,
     parameters: Parameters,
@@ -136,6 +139,7 @@ impl Instance {
         let n = layout.point_component_count();
         Instance {
             logger,
+            variables: layout.variables().collect(),
             point_load: vec![0.0; n],
             point_load_rate: vec![0.0; n],
             layout,
@@ -455,7 +459,11 @@ impl Instance {
     }
 
     fn variable(&self, call: &str, vr: u32) -> Result<Variable, Status> {
-        self.layout.variable(vr).ok_or_else(|| {
+        let found = usize::try_from(vr)
+            .ok()
+            .and_then(|k| self.variables.get(k))
+            .copied();
+        found.ok_or_else(|| {
             self.error(&format!(
                 "{call}: unknown value reference {vr} (this FMU has Real variables 0..{})",
                 self.layout.len() - 1
