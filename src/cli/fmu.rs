@@ -67,5 +67,8 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         args.output.display(),
         args.fmi_version
     );
+    for path in packaging::osp::write_beside(&args.model, &args.output, &identifier)? {
+        eprintln!("wrote {} (OSP-IS ports)", path.display());
+    }
     Ok(())
 }

@@ -132,6 +132,13 @@ impl Instance {
         }
     }
 
+    /// The number of point load components of the bundled model (see
+    /// [`crate::fmi::variables::Layout::point_component_count`]).
+    fn point_components(&self) -> usize {
+        crate::fmi::variables::Layout::with_points(self.modes, &self.bundled.model.points)
+            .point_component_count()
+    }
+
     /// Keeps `snapshot` as an FMU state of this instance; returns the address the importer holds.
     pub fn keep_state(&mut self, snapshot: Snapshot) -> usize {
         let boxed = Box::new(snapshot);
@@ -679,6 +686,9 @@ impl Instance {
                 motion: None,
                 force: self.force.clone(),
                 force_rate: vec![0.0; self.modes],
+                // FMI 3.0 has no point ports yet: the points' loads are zero.
+                point_load: vec![0.0; self.point_components()],
+                point_load_rate: vec![0.0; self.point_components()],
             },
         };
         Ok(Snapshot {
