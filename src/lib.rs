@@ -51,6 +51,8 @@ mod linalg;
 #[forbid(unsafe_code)]
 pub mod model;
 #[forbid(unsafe_code)]
+pub mod output;
+#[forbid(unsafe_code)]
 pub mod packaging;
 #[forbid(unsafe_code)]
 pub mod rigid_body;

@@ -1,7 +1,8 @@
-//! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T]`: added mass, wet frequencies
-//! and wet modes of a model file, as a table or one JSON object.
+//! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T] [--vtk DIR] [--wamit PREFIX]`:
+//! added mass, wet frequencies and wet modes of a model file, as a table or one JSON object, and
+//! optionally as VTK and WAMIT-style files.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -10,7 +11,16 @@ use serde_json::json;
 use wetmodes::bem::{self, Solver};
 use wetmodes::hydrostatics::SurfaceHydrostatics;
 use wetmodes::model::Model;
+use wetmodes::output::{vtk, wamit};
 use wetmodes::wet;
+
+/// The files `analyze` writes besides its report.
+pub struct Outputs {
+    /// `--vtk DIR`: the modes and potentials as .vtu files and a .pvd collection.
+    pub vtk: Option<PathBuf>,
+    /// `--wamit PREFIX`: PREFIX.1 and PREFIX.modes.
+    pub wamit: Option<PathBuf>,
+}
 
 /// True if `value` holds a JSON null anywhere.
 fn holds_null(value: &serde_json::Value) -> bool {
@@ -23,7 +33,7 @@ fn holds_null(value: &serde_json::Value) -> bool {
 }
 
 /// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model.
-pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
+pub fn run(path: &Path, as_json: bool, solver: Solver, outputs: &Outputs) -> anyhow::Result<()> {
     let start = Instant::now();
     let model = Model::from_file(path)?;
     let options = bem::Options {
@@ -40,6 +50,20 @@ pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
     let total_s = start.elapsed().as_secs_f64();
     let dry_hz: Vec<f64> = model.modes.iter().map(|m| m.frequency_hz).collect();
     let m = model.mode_count();
+    if let Some(dir) = &outputs.vtk {
+        let written = vtk::write_modes(dir, &model, &added.potentials, &wet)
+            .with_context(|| format!("{}: VTK output", path.display()))?;
+        eprintln!(
+            "wetmodes: wrote {} VTK files into {}",
+            written.len(),
+            dir.display()
+        );
+    }
+    if let Some(prefix) = &outputs.wamit {
+        let [one, header] = wamit::write_added_mass(prefix, &model, &added.matrix)
+            .with_context(|| format!("{}: WAMIT output", path.display()))?;
+        eprintln!("wetmodes: wrote {} and {}", one.display(), header.display());
+    }
 
     if as_json {
         let rows = |matrix: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
@@ -54,6 +78,7 @@ pub fn run(path: &Path, as_json: bool, solver: Solver) -> anyhow::Result<()> {
             "dry_frequencies_hz": dry_hz,
             "wet_frequencies_hz": wet.frequencies_hz,
             "wet_modes": rows(&wet.modes),
+            "potentials": rows(&added.potentials),
             "dominant_dry_mode": wet.dominant.iter().map(|d| d.dry_mode).collect::<Vec<_>>(),
             "dominant_share": wet.dominant.iter().map(|d| d.share).collect::<Vec<_>>(),
             "rigid_body_share": rigid_shares,

@@ -39,6 +39,12 @@ enum Command {
         /// Relative residual at which the iterative solver stops.
         #[arg(long, default_value_t = 1e-8)]
         tolerance: f64,
+        /// Also write the dry and wet modes and the potentials as VTK files (.vtu, .pvd) into DIR.
+        #[arg(long, value_name = "DIR")]
+        vtk: Option<PathBuf>,
+        /// Also write the added mass in WAMIT's layout as PREFIX.1 and the mode names as PREFIX.modes.
+        #[arg(long, value_name = "PREFIX")]
+        wamit: Option<PathBuf>,
     },
     /// Generate a bundled example model.
     Example {
@@ -89,7 +95,14 @@ pub fn main() -> ExitCode {
             json,
             solver,
             tolerance,
-        } => analyze::run(&model, json, solver.with_tolerance(tolerance)),
+            vtk,
+            wamit,
+        } => analyze::run(
+            &model,
+            json,
+            solver.with_tolerance(tolerance),
+            &analyze::Outputs { vtk, wamit },
+        ),
         Command::Example { example } => example::run(example),
         Command::PaperTables {
             mesh,
