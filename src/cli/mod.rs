@@ -12,6 +12,7 @@ mod fmu;
 mod import;
 mod model;
 mod paper_tables;
+mod plot;
 
 #[derive(Parser)]
 #[command(
@@ -69,6 +70,8 @@ enum Command {
     },
     /// Import an FE model's dry modes onto the wetted panels as a model file.
     Import(Box<import::ImportArgs>),
+    /// Draw PNG pictures of a model's wet analysis: frequencies, wet mode shapes (and the paper's table for the bundled ship).
+    Plot(plot::PlotArgs),
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -111,6 +114,7 @@ pub fn main() -> ExitCode {
         Command::Fmu(args) => fmu::run(&args),
         Command::Model { command } => model::run(command),
         Command::Import(args) => import::run(&args),
+        Command::Plot(args) => plot::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,6 +5,7 @@
 //! Every writer takes what the library has computed (the model, the BEM's potentials and added
 //! mass, the wet analysis) and computes nothing new but the wet mode shapes of eq. 19.
 
+pub mod plot;
 pub mod vtk;
 pub mod wamit;
 

@@ -1,0 +1,86 @@
+//! `wetmodes plot MODEL [-o DIR] [--modes N]`: PNG pictures of a model's wet analysis.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use anyhow::Context;
+use wetmodes::bem;
+use wetmodes::example::container_ship::{Condition, paper};
+use wetmodes::model::Model;
+use wetmodes::output::plot;
+use wetmodes::wet;
+
+#[derive(clap::Args)]
+pub struct PlotArgs {
+    /// The model file (wetmodes-model JSON).
+    model: PathBuf,
+    /// The folder for the pictures (created if missing).
+    #[arg(short, long, default_value = ".")]
+    out: PathBuf,
+    /// How many wet modes to draw, from the lowest.
+    #[arg(long, default_value_t = 6)]
+    modes: usize,
+}
+
+/// The bundled ship's loading condition, if the model is the bundled ship (by its name).
+fn bundled_ship(model: &Model) -> Option<Condition> {
+    Condition::ALL
+        .into_iter()
+        .find(|c| model.name == format!("container-ship-{}", c.name()))
+}
+
+/// Runs the BEM and the wet analysis of the model and writes `frequencies.png`,
+/// `wet_mode_NN.png` for the first `--modes` wet modes and, for the bundled ship,
+/// `paper_table.png` into the output folder.
+pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
+    let path = &args.model;
+    let model = Model::from_file(path)?;
+    let options = bem::Options {
+        progress: Some(Arc::new(|message: &str| eprintln!("wetmodes: {message}"))),
+        ..bem::Options::default()
+    };
+    let added = bem::generalized_added_mass(&model, &options)
+        .with_context(|| path.display().to_string())?;
+    let analysis = wet::analyze_model(&model, &added.matrix)
+        .with_context(|| format!("{}: wet analysis", path.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
+    let comparison = match bundled_ship(&model) {
+        Some(condition) => Some((condition, paper::compare(condition, &model, &analysis)?)),
+        None => None,
+    };
+    let mut written = Vec::new();
+    let chart = args.out.join("frequencies.png");
+    plot::frequency_chart(
+        &chart,
+        &model,
+        &analysis,
+        comparison.as_ref().map(|(_, rows)| rows.as_slice()),
+    )?;
+    written.push(chart);
+    let width = model.mode_count().to_string().len().max(2);
+    for j in 0..args.modes.min(model.mode_count()) {
+        let picture = args.out.join(format!("wet_mode_{:0width$}.png", j + 1));
+        plot::wet_mode_picture(&picture, &model, &analysis, j)?;
+        written.push(picture);
+    }
+    if let Some((condition, rows)) = &comparison {
+        let table = args.out.join("paper_table.png");
+        let title = format!(
+            "{}: {} condition against the paper's Table {} ({} panels)",
+            model.name,
+            condition.name(),
+            match condition {
+                Condition::FullLoad => 3,
+                Condition::Ballast => 4,
+            },
+            model.mesh.panels.len()
+        );
+        plot::paper_table(&table, &title, rows)?;
+        written.push(table);
+    }
+    for file in &written {
+        println!("{}", file.display());
+    }
+    Ok(())
+}
