@@ -185,6 +185,7 @@ fn wet_frequencies_equal_those_of_the_same_structure_given_as_json() {
             &Options {
                 solver: Solver::DenseLu,
                 progress: None,
+                steps: None,
                 use_symmetry: false,
                 threads: 0,
             },

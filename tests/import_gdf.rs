@@ -31,6 +31,7 @@ fn added_mass(mesh: Mesh) -> nalgebra::DMatrix<f64> {
     let options = Options {
         solver: Solver::DenseLu,
         progress: None,
+        steps: None,
         use_symmetry: false,
         threads: 0,
     };

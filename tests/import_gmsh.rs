@@ -76,6 +76,7 @@ fn added_mass(model: &Model) -> nalgebra::DMatrix<f64> {
     let options = Options {
         solver: Solver::DenseLu,
         progress: None,
+        steps: None,
         use_symmetry: false,
         threads: 0,
     };

@@ -321,6 +321,7 @@ pub(crate) fn assemble(
     kernel: &Kernel,
     order: &[usize],
     targets: &[Target],
+    rows_done: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<System>, BemError> {
     let total_modes = disc.modes.len();
     let nodes = mesh.nodes.len();
@@ -478,6 +479,7 @@ pub(crate) fn assemble(
                     block.free_terms[t].as_deref_mut().expect("rows of target")[r] = free_term;
                 }
             }
+            rows_done(rows);
             Ok(())
         },
     )?;
@@ -574,7 +576,15 @@ mod tests {
             parity: 1.0,
             modes: 0..1,
         };
-        let systems = assemble(&mesh, &disc, &Kernel::of_fluid(None), &order, &[target]).unwrap();
+        let systems = assemble(
+            &mesh,
+            &disc,
+            &Kernel::of_fluid(None),
+            &order,
+            &[target],
+            &|_| {},
+        )
+        .unwrap();
         let system = &systems[0];
         for i in 0..8 {
             assert!(

@@ -36,6 +36,20 @@ use symmetry::Split;
 /// sends them to the master's logger).
 pub type Progress = Arc<dyn Fn(&str) + Send + Sync>;
 
+/// How far a long phase of the BEM has come: what a progress bar shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Step {
+    /// Collocation rows assembled so far, of `total` (summed over the two half-size problems
+    /// of a symmetric mesh, which share their rows).
+    Assembly { done: usize, total: usize },
+    /// Matrix products of the iterative solver so far in the current system, of at most
+    /// `limit` (it usually stops far below).
+    Solve { products: usize, limit: usize },
+}
+
+/// A sink for [`Step`]s (the CLI draws a progress bar on a terminal).
+pub type Steps = Arc<dyn Fn(Step) + Send + Sync>;
+
 /// The linear solver for the assembled collocation system.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Solver {
@@ -50,6 +64,8 @@ pub enum Solver {
 pub struct Options {
     pub solver: Solver,
     pub progress: Option<Progress>,
+    /// Counts of the work done in the assembly and the iterative solve, as they go.
+    pub steps: Option<Steps>,
     /// Solve a mesh symmetric in y as two half-size problems (the result is the same to the
     /// solver tolerance; false forces the full system, e.g. to check that).
     pub use_symmetry: bool,
@@ -61,14 +77,15 @@ pub struct Options {
 }
 
 impl Default for Options {
-    /// GMRES to a relative residual of 1e-8, no progress messages, symmetry used, rayon's
-    /// global pool.
+    /// GMRES to a relative residual of 1e-8, no progress messages or steps, symmetry used,
+    /// rayon's global pool.
     fn default() -> Options {
         Options {
             solver: Solver::Iterative {
                 relative_tolerance: 1e-8,
             },
             progress: None,
+            steps: None,
             use_symmetry: true,
             threads: 0,
         }
@@ -226,12 +243,21 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
     ));
     let start = Instant::now();
     let disc = assembly::Discretization::new(&split.surface, &split.modes);
+    let assembled = std::sync::atomic::AtomicUsize::new(0);
+    let total = split.order.len();
+    let rows_done = |rows: usize| {
+        let done = rows + assembled.fetch_add(rows, std::sync::atomic::Ordering::Relaxed);
+        if let Some(steps) = &options.steps {
+            steps(Step::Assembly { done, total });
+        }
+    };
     let systems = assembly::assemble(
         &split.surface,
         &disc,
         &split.kernel,
         &split.order,
         &split.targets,
+        &rows_done,
     )?;
     let mut timings = Timings {
         assembly_s: start.elapsed().as_secs_f64(),
@@ -252,8 +278,23 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
         let phi = match options.solver {
             Solver::DenseLu => solve::dense_lu(&system.matrix, &system.rhs, n, m),
             Solver::Iterative { relative_tolerance } => {
-                let (phi, products) =
-                    solve::gmres(&system.matrix, &system.rhs, n, m, relative_tolerance, par)?;
+                let on_product = |products: usize| {
+                    if let Some(steps) = &options.steps {
+                        steps(Step::Solve {
+                            products,
+                            limit: solve::MAX_ITERATIONS,
+                        });
+                    }
+                };
+                let (phi, products) = solve::gmres(
+                    &system.matrix,
+                    &system.rhs,
+                    n,
+                    m,
+                    relative_tolerance,
+                    par,
+                    &on_product,
+                )?;
                 iterations = Some(iterations.unwrap_or(0) + products);
                 phi
             }

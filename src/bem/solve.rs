@@ -7,7 +7,7 @@ use faer::{Accum, Mat, MatRef, Par};
 use super::BemError;
 
 /// Most matrix products the iterative solver may spend before it reports failure.
-const MAX_ITERATIONS: usize = 500;
+pub(crate) const MAX_ITERATIONS: usize = 500;
 /// Krylov vectors kept per right-hand side before a restart.
 const RESTART: usize = 60;
 
@@ -33,7 +33,10 @@ struct Column {
 
 /// Restarted GMRES for every column of B at once: each iteration multiplies K by one Krylov
 /// vector of every unconverged column in a single matrix–matrix product. Stops each column at
-/// ‖b − K x‖ ≤ `tolerance`·‖b‖. Returns Φ (n × m, column-major) and the number of products.
+/// ‖b − K x‖ ≤ `tolerance`·‖b‖. Returns Φ (n × m, column-major) and the number of products;
+/// `on_product` is told the number of products so far, of at most [`MAX_ITERATIONS`], after
+/// each one (for a progress bar).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn gmres(
     matrix: &[f64],
     rhs: &[f64],
@@ -41,8 +44,19 @@ pub(crate) fn gmres(
     m: usize,
     tolerance: f64,
     par: Par,
+    on_product: &dyn Fn(usize),
 ) -> Result<(Mat<f64>, usize), BemError> {
-    gmres_with(matrix, rhs, n, m, tolerance, par, RESTART, MAX_ITERATIONS)
+    gmres_with(
+        matrix,
+        rhs,
+        n,
+        m,
+        tolerance,
+        par,
+        RESTART,
+        MAX_ITERATIONS,
+        on_product,
+    )
 }
 
 /// [`gmres`] with its restart length and product budget given (tests exercise restarts and
@@ -57,6 +71,7 @@ fn gmres_with(
     par: Par,
     restart: usize,
     max_products: usize,
+    on_product: &dyn Fn(usize),
 ) -> Result<(Mat<f64>, usize), BemError> {
     let k = MatRef::from_column_major_slice(matrix, n, n).transpose();
     let b = MatRef::from_column_major_slice(rhs, m, n)
@@ -70,6 +85,7 @@ fn gmres_with(
         let mut residual = b.clone();
         matmul(residual.as_mut(), Accum::Add, k, x.as_ref(), -1.0, par);
         products += 1;
+        on_product(products);
         let mut columns: Vec<(usize, Column)> = Vec::new();
         for (j, &target) in targets.iter().enumerate() {
             let beta = residual.col(j).norm_l2();
@@ -124,6 +140,7 @@ fn gmres_with(
                 par,
             );
             products += 1;
+            on_product(products);
             let mut still = Vec::new();
             for (c, &a) in active.iter().enumerate() {
                 let col = &mut columns[a].1;
@@ -206,8 +223,13 @@ mod tests {
         let (n, m) = (40, 3);
         let (matrix, rhs) = system(n, m);
         let lu = dense_lu(&matrix, &rhs, n, m);
-        let (x, products) = gmres_with(&matrix, &rhs, n, m, 1e-12, Par::Seq, 3, 500).unwrap();
+        let told = std::cell::RefCell::new(Vec::new());
+        let on_product = |p: usize| told.borrow_mut().push(p);
+        let (x, products) =
+            gmres_with(&matrix, &rhs, n, m, 1e-12, Par::Seq, 3, 500, &on_product).unwrap();
         assert!(products > 4, "a restart happened ({products} products)");
+        // The progress callback is told every product, in order, across the restarts.
+        assert_eq!(*told.borrow(), (1..=products).collect::<Vec<_>>());
         let error = (&x - &lu).norm_l2() / lu.norm_l2();
         assert!(error < 1e-10, "GMRES vs LU {error:e}");
     }
@@ -216,11 +238,11 @@ mod tests {
     fn budget_and_breakdown_are_errors() {
         let (n, m) = (40, 2);
         let (matrix, rhs) = system(n, m);
-        let err = gmres_with(&matrix, &rhs, n, m, 1e-14, Par::Seq, 2, 4).unwrap_err();
+        let err = gmres_with(&matrix, &rhs, n, m, 1e-14, Par::Seq, 2, 4, &|_| {}).unwrap_err();
         assert!(matches!(err, BemError::NotConverged { .. }), "{err}");
         assert!(err.to_string().contains("did not reach"), "{err}");
         let zero = vec![0.0; n * n];
-        let err = gmres(&zero, &rhs, n, m, 1e-8, Par::Seq).unwrap_err();
+        let err = gmres(&zero, &rhs, n, m, 1e-8, Par::Seq, &|_| {}).unwrap_err();
         assert!(
             matches!(err, BemError::NonFiniteResidual | BemError::Breakdown),
             "{err}"

@@ -3,7 +3,6 @@
 //! optionally as VTK and WAMIT-style files.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -36,11 +35,7 @@ fn holds_null(value: &serde_json::Value) -> bool {
 pub fn run(path: &Path, as_json: bool, solver: Solver, outputs: &Outputs) -> anyhow::Result<()> {
     let start = Instant::now();
     let model = Model::from_file(path)?;
-    let options = bem::Options {
-        solver,
-        progress: Some(Arc::new(|message: &str| eprintln!("wetmodes: {message}"))),
-        ..bem::Options::default()
-    };
+    let options = super::progress::bem_options(solver);
     let added = bem::generalized_added_mass(&model, &options)
         .with_context(|| path.display().to_string())?;
     let wet = wet::analyze_model(&model, &added.matrix)

@@ -13,6 +13,7 @@ mod import;
 mod model;
 mod paper_tables;
 mod plot;
+mod progress;
 
 #[derive(Parser)]
 #[command(

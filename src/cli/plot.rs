@@ -1,7 +1,6 @@
 //! `wetmodes plot MODEL [-o DIR] [--modes N]`: PNG pictures of a model's wet analysis.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use anyhow::Context;
 use wetmodes::bem;
@@ -35,10 +34,7 @@ fn bundled_ship(model: &Model) -> Option<Condition> {
 pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     let path = &args.model;
     let model = Model::from_file(path)?;
-    let options = bem::Options {
-        progress: Some(Arc::new(|message: &str| eprintln!("wetmodes: {message}"))),
-        ..bem::Options::default()
-    };
+    let options = super::progress::bem_options(bem::Options::default().solver);
     let added = bem::generalized_added_mass(&model, &options)
         .with_context(|| path.display().to_string())?;
     let analysis = wet::analyze_model(&model, &added.matrix)
