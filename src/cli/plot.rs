@@ -16,7 +16,7 @@ pub struct PlotArgs {
     /// The folder for the pictures (created if missing).
     #[arg(short, long, default_value = ".")]
     out: PathBuf,
-    /// How many wet modes to draw, from the lowest.
+    /// How many wet modes to draw, from the lowest that is not rigid-body dominated.
     #[arg(long, default_value_t = 6)]
     modes: usize,
 }
@@ -29,8 +29,8 @@ fn bundled_ship(model: &Model) -> Option<Condition> {
 }
 
 /// Runs the BEM and the wet analysis of the model and writes `frequencies.png`,
-/// `wet_mode_NN.png` for the first `--modes` wet modes and, for the bundled ship,
-/// `paper_table.png` into the output folder.
+/// `wet_mode_NN.png` (NN the wet mode's number) for the first `--modes` wet modes that are not
+/// rigid-body dominated and, for the bundled ship, `paper_table.png` into the output folder.
 pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     let path = &args.model;
     let model = Model::from_file(path)?;
@@ -55,7 +55,15 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     )?;
     written.push(chart);
     let width = model.mode_count().to_string().len().max(2);
-    for j in 0..args.modes.min(model.mode_count()) {
+    // The hull-girder modes: the wet modes with at most half of their motion in rigid-body
+    // modes (all of them for a model without rigid-body modes), as in the chart.
+    let shares = wet::rigid_body_shares(
+        &model.generalized_masses(),
+        &model.rigid_body_modes(),
+        &analysis,
+    );
+    let flexible = (0..model.mode_count()).filter(|&j| shares[j] <= 0.5);
+    for j in flexible.take(args.modes) {
         let picture = args.out.join(format!("wet_mode_{:0width$}.png", j + 1));
         plot::wet_mode_picture(&picture, &model, &analysis, j)?;
         written.push(picture);
