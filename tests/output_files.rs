@@ -127,3 +127,32 @@ fn wamit_numbers_the_rigid_body_block_1_to_6_and_the_flexible_modes_from_7() {
     let numbers = wamit::mode_numbers(&flexible);
     assert_eq!(numbers, (7..7 + flexible.mode_count()).collect::<Vec<_>>());
 }
+
+#[test]
+fn plot_skips_the_rigid_body_wet_modes_of_the_floating_ship() {
+    let dir = scratch("floating");
+    let model = container_ship::generate_floating(Condition::Ballast, MeshDensity::Coarse).unwrap();
+    let path = dir.join("floating.json");
+    std::fs::write(&path, model.to_json()).unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+        .arg("plot")
+        .arg(&path)
+        .arg("-o")
+        .arg(&dir)
+        .args(["--modes", "1"])
+        .env("RAYON_NUM_THREADS", "2")
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    // The six lowest wet modes of the free-floating ship are rigid-body motions: the first
+    // picture is of wet mode 7, the first hull-girder mode.
+    let listed = String::from_utf8(output.stdout).unwrap();
+    let pictures: Vec<&str> = listed.lines().filter(|l| l.contains("wet_mode_")).collect();
+    assert_eq!(pictures.len(), 1, "{listed}");
+    assert!(pictures[0].ends_with("wet_mode_07.png"), "{listed}");
+    std::fs::remove_dir_all(dir).ok();
+}
