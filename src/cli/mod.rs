@@ -12,6 +12,8 @@ mod fmu;
 mod import;
 mod model;
 mod paper_tables;
+mod plot;
+mod progress;
 
 #[derive(Parser)]
 #[command(
@@ -39,6 +41,12 @@ enum Command {
         /// Relative residual at which the iterative solver stops.
         #[arg(long, default_value_t = 1e-8)]
         tolerance: f64,
+        /// Also write the dry and wet modes and the potentials as VTK files (.vtu, .pvd) into DIR.
+        #[arg(long, value_name = "DIR")]
+        vtk: Option<PathBuf>,
+        /// Also write the added mass in WAMIT's layout as PREFIX.1 and the mode names as PREFIX.modes.
+        #[arg(long, value_name = "PREFIX")]
+        wamit: Option<PathBuf>,
     },
     /// Generate a bundled example model.
     Example {
@@ -63,6 +71,8 @@ enum Command {
     },
     /// Import an FE model's dry modes onto the wetted panels as a model file.
     Import(Box<import::ImportArgs>),
+    /// Draw PNG pictures of a model's wet analysis: frequencies, wet mode shapes (and the paper's table for the bundled ship).
+    Plot(plot::PlotArgs),
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -89,7 +99,14 @@ pub fn main() -> ExitCode {
             json,
             solver,
             tolerance,
-        } => analyze::run(&model, json, solver.with_tolerance(tolerance)),
+            vtk,
+            wamit,
+        } => analyze::run(
+            &model,
+            json,
+            solver.with_tolerance(tolerance),
+            &analyze::Outputs { vtk, wamit },
+        ),
         Command::Example { example } => example::run(example),
         Command::PaperTables {
             mesh,
@@ -98,6 +115,7 @@ pub fn main() -> ExitCode {
         Command::Fmu(args) => fmu::run(&args),
         Command::Model { command } => model::run(command),
         Command::Import(args) => import::run(&args),
+        Command::Plot(args) => plot::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
