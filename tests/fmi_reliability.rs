@@ -112,6 +112,29 @@ fn stepping_past_stop_time_is_an_error() {
     free(c);
 }
 
+/// A huge step does not widen the allowance for the master's communication point (found by the
+/// FMI 3.0 random call-sequence test: from FMU time 0, a step from 5 s of 1e10 s was accepted),
+/// and a refused step leaves the clock where it was (a step from 5 s of 1e300 s, refused, moved
+/// the FMU's time to 5 s, so that the next legal step from 0 s was refused).
+#[test]
+fn refused_or_far_steps_leave_the_clock_alone() {
+    let fixture = Fixture::hemisphere("clock", 1027.0);
+    let log = new_log();
+    let c = fixture.instantiate(log);
+    assert_eq!(setup(c, 0.0, None), Status::Ok);
+    assert_eq!(enter(c), Status::Ok);
+    assert_eq!(exit(c), Status::Ok);
+    assert_eq!(step(c, 5.0, 1e10), Status::Error);
+    assert!(
+        errors(log).iter().any(|e| e.contains("not the FMU's time")),
+        "{:?}",
+        errors(log)
+    );
+    assert_eq!(step(c, 0.0, 1e300), Status::Error);
+    assert_eq!(step(c, 0.0, 0.01), Status::Ok, "{:?}", errors(log));
+    free(c);
+}
+
 /// True if every output is finite, or the read is refused.
 fn outputs_finite_or_refused(c: wetmodes::fmi::Component) -> bool {
     let (status, values) = get(c, &outputs());

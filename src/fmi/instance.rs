@@ -738,9 +738,11 @@ impl Instance {
         // The time is taken from the master's communication point, which may differ from the
         // FMU's clock by rounding (fmpy sums float steps, libcosim counts nanoseconds); a real
         // jump means the master skipped or repeated an interval without fmi2SetFMUstate.
-        let drift = (communication_point - simulator.time()).abs();
-        if drift > 1e-9 * (communication_point.abs() + step_size) {
-            let time = simulator.time();
+        // That noise grows with the time (a sum of steps), not with this step: an allowance
+        // growing with the step would let a huge step start anywhere.
+        let time = simulator.time();
+        let drift = (communication_point - time).abs();
+        if drift > 1e-9 * communication_point.abs().max(time.abs()) {
             return self.error(&format!(
                 "fmi2DoStep: currentCommunicationPoint {communication_point} s is not the FMU's \
                  time {time} s (restore an FMU state to go back)"
@@ -750,6 +752,11 @@ impl Instance {
             .set_time(communication_point)
             .and_then(|()| simulator.step(step_size));
         if let Err(e) = result {
+            // A refused step changes nothing: the simulator does not take a failed step, and the
+            // time the communication point set goes back.
+            simulator
+                .set_time(time)
+                .expect("the time before the step is a valid time");
             return self.fail("fmi2DoStep: ", &e);
         }
         // The inputs held after the step are the extrapolated ones, f(tc + h). An input
