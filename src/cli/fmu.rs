@@ -1,4 +1,5 @@
-//! `wetmodes fmu MODEL.json -o NAME.fmu [--model-identifier ID] [--library PATH]`.
+//! `wetmodes fmu MODEL.json -o NAME.fmu [--model-identifier ID] [--library PATH]
+//! [--windows-library PATH]`.
 
 use std::path::PathBuf;
 
@@ -21,6 +22,11 @@ pub struct FmuArgs {
     /// build/fmu-library.sh: old glibc baseline, stripped), else libwetmodes.so next to it.
     #[arg(long)]
     library: Option<PathBuf>,
+    /// The FMU's win64 DLL (binaries/win64/ID.dll). Default: fmu/wetmodes.dll next to this
+    /// executable (the cross build of build/fmu-library.sh) if it is not older than the library;
+    /// without it the FMU has Linux binaries only.
+    #[arg(long)]
+    windows_library: Option<PathBuf>,
 }
 
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
@@ -53,7 +59,24 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
             path
         }
     };
-    packaging::write_fmu(&args.model, &args.output, &identifier, &library)?;
+    let windows_library = match &args.windows_library {
+        Some(path) => Some(path.clone()),
+        None => {
+            let (path, why) = packaging::default_windows_library(&library)?;
+            match &path {
+                Some(path) => eprintln!("wetmodes: win64 DLL {}: {why}", path.display()),
+                None => eprintln!("wetmodes: {why}"),
+            }
+            path
+        }
+    };
+    packaging::write_fmu_for_platforms(
+        &args.model,
+        &args.output,
+        &identifier,
+        &library,
+        windows_library.as_deref(),
+    )?;
     eprintln!(
         "wrote {} (model identifier {identifier})",
         args.output.display()

@@ -1,7 +1,8 @@
 //! Packaging of a model as an FMI 2.0 co-simulation FMU: modelDescription.xml and the archive.
 //!
 //! The archive holds `modelDescription.xml` (generated from the model), the generic shared
-//! library as `binaries/linux64/<modelIdentifier>.so`, and `resources/model.json`: exactly the
+//! library as `binaries/linux64/<modelIdentifier>.so` (and, when it was built, the same library
+//! for Windows as `binaries/win64/<modelIdentifier>.dll`), and `resources/model.json`: exactly the
 //! bytes the user gave, whose digest is the guid ([`crate::fmi::resources::guid`]). Entries are
 //! deflated, with a fixed timestamp, so that the same inputs give the same archive.
 
@@ -64,6 +65,9 @@ pub enum PackagingError {
 
 /// The name of the shared library the build produces.
 pub const LIBRARY_FILE: &str = "libwetmodes.so";
+
+/// The name of the win64 DLL the cross build of build/fmu-library.sh produces.
+pub const WINDOWS_LIBRARY_FILE: &str = "wetmodes.dll";
 
 /// Checks that `id` can be a modelIdentifier: a C identifier (it names the library file and,
 /// in other FMI uses, function prefixes).
@@ -304,6 +308,41 @@ pub fn default_library() -> Result<(PathBuf, String), PackagingError> {
     })
 }
 
+/// The win64 DLL `wetmodes fmu` adds by default: `fmu/wetmodes.dll` beside the executable (the
+/// cross build of build/fmu-library.sh) when it is there and not older than `linux_library`, the
+/// Linux library going into the same FMU; otherwise none. The second value says why: a DLL older
+/// than the Linux library may be built from other sources, and an FMU whose two binaries behave
+/// differently must not be written unnoticed.
+pub fn default_windows_library(
+    linux_library: &Path,
+) -> Result<(Option<PathBuf>, String), PackagingError> {
+    let exe = std::env::current_exe().map_err(PackagingError::Executable)?;
+    let dir = exe
+        .parent()
+        .ok_or_else(|| PackagingError::NoParent(exe.clone()))?;
+    let dll = dir.join("fmu").join(WINDOWS_LIBRARY_FILE);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    Ok(match (modified(&dll), modified(linux_library)) {
+        (None, _) => (
+            None,
+            format!(
+                "no {} (build/fmu-library.sh builds it where the Windows target and mingw-w64 \
+                 are installed): the FMU has no win64 binary",
+                dll.display()
+            ),
+        ),
+        (Some(d), Some(l)) if d < l => (
+            None,
+            format!(
+                "{} is older than {}: left out (run build/fmu-library.sh to build both again)",
+                dll.display(),
+                linux_library.display()
+            ),
+        ),
+        (Some(_), _) => (Some(dll), "the cross build for win64".to_string()),
+    })
+}
+
 /// Writes the FMU archive `output` for the model file `model_path` (its bytes are bundled
 /// unchanged), with the shared library `library`.
 pub fn write_fmu(
@@ -311,6 +350,18 @@ pub fn write_fmu(
     output: &Path,
     model_identifier: &str,
     library: &Path,
+) -> Result<(), PackagingError> {
+    write_fmu_for_platforms(model_path, output, model_identifier, library, None)
+}
+
+/// [`write_fmu`] with the win64 DLL `windows_library` too, when given, as
+/// `binaries/win64/<modelIdentifier>.dll`.
+pub fn write_fmu_for_platforms(
+    model_path: &Path,
+    output: &Path,
+    model_identifier: &str,
+    library: &Path,
+    windows_library: Option<&Path>,
 ) -> Result<(), PackagingError> {
     check_model_identifier(model_identifier)?;
     let model_bytes = std::fs::read(model_path).map_err(|error| PackagingError::ReadModel {
@@ -324,15 +375,27 @@ pub fn write_fmu(
         path: library.to_path_buf(),
         error,
     })?;
+    let windows_bytes = windows_library
+        .map(|path| {
+            std::fs::read(path).map_err(|error| PackagingError::ReadLibrary {
+                path: path.to_path_buf(),
+                error,
+            })
+        })
+        .transpose()?;
     let xml = model_description(&model, &model_bytes, model_identifier);
-    let archive = build_archive(&[
+    let linux_entry = format!("binaries/linux64/{model_identifier}.so");
+    let windows_entry = format!("binaries/win64/{model_identifier}.dll");
+    let resource_entry = format!("resources/{MODEL_FILE}");
+    let mut entries: Vec<(&str, &[u8])> = vec![
         ("modelDescription.xml", xml.as_bytes()),
-        (
-            &format!("binaries/linux64/{model_identifier}.so"),
-            &library_bytes,
-        ),
-        (&format!("resources/{MODEL_FILE}"), &model_bytes),
-    ])
+        (&linux_entry, &library_bytes),
+    ];
+    if let Some(bytes) = &windows_bytes {
+        entries.push((&windows_entry, bytes));
+    }
+    entries.push((&resource_entry, &model_bytes));
+    let archive = build_archive(&entries)
     .map_err(|error| PackagingError::Archive {
         path: output.to_path_buf(),
         error,
