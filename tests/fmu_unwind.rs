@@ -82,8 +82,7 @@ fn scratch() -> PathBuf {
 #[test]
 fn a_panic_unwinds_to_catch_unwind_in_the_zig_linked_library() {
     let venv = root().join(".venv/bin");
-    if !venv.join("cargo-zigbuild").is_file() || !venv.join("python").is_file() || !found("gcc")
-    {
+    if !venv.join("cargo-zigbuild").is_file() || !venv.join("python").is_file() || !found("gcc") {
         return skip("no .venv/bin/cargo-zigbuild (build/fmu-library.sh installs it) or no gcc");
     }
     let path = format!(
@@ -95,9 +94,8 @@ fn a_panic_unwinds_to_catch_unwind_in_the_zig_linked_library() {
         &["zigbuild", "--target", "x86_64-unknown-linux-gnu.2.17"],
         Some(&path),
     ));
-    let built = root().join(
-        "target/unwind-probe/x86_64-unknown-linux-gnu/release/libwetmodes_unwind_probe.so",
-    );
+    let built = root()
+        .join("target/unwind-probe/x86_64-unknown-linux-gnu/release/libwetmodes_unwind_probe.so");
     let dir = scratch();
     let library = dir.join("libprobe.so");
     std::fs::copy(&built, &library).unwrap();
@@ -128,7 +126,10 @@ fn a_panic_unwinds_to_catch_unwind_in_the_mingw_dll_under_wine() {
     let Some(wine) = wine.filter(|_| has_target && found("x86_64-w64-mingw32-gcc")) else {
         return skip("no x86_64-pc-windows-gnu target, x86_64-w64-mingw32-gcc or wine64");
     };
-    run(&mut cargo(&["build", "--target", "x86_64-pc-windows-gnu"], None));
+    run(&mut cargo(
+        &["build", "--target", "x86_64-pc-windows-gnu"],
+        None,
+    ));
     let built =
         root().join("target/unwind-probe/x86_64-pc-windows-gnu/release/wetmodes_unwind_probe.dll");
     let dir = scratch();

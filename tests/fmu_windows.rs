@@ -140,7 +140,10 @@ fn the_win64_dll_under_wine_steps_like_the_linux_library() {
     archive.extract(&unpacked).unwrap();
     let fmu_dll = unpacked.join("binaries/win64/hull.dll");
     let fmu_so = unpacked.join("binaries/linux64/hull.so");
-    assert_eq!(std::fs::read(&fmu_dll).unwrap(), std::fs::read(&dll).unwrap());
+    assert_eq!(
+        std::fs::read(&fmu_dll).unwrap(),
+        std::fs::read(&dll).unwrap()
+    );
     let resources = unpacked.join("resources");
     let guid = guid(json.as_bytes());
 
@@ -231,9 +234,20 @@ fn the_fmu_holds_the_dll_as_binaries_win64_id_dll_and_only_when_given() {
     wetmodes::packaging::write_fmu_for_platforms(&model_file, &both, "hull_1", &so, Some(&dll))
         .unwrap();
     let names = entries(&both);
-    let find = |name: &str| names.iter().find(|(n, _)| n == name).map(|(_, b)| b.clone());
-    assert_eq!(find("binaries/win64/hull_1.dll").unwrap(), b"windows library");
-    assert_eq!(find("binaries/linux64/hull_1.so").unwrap(), b"linux library");
+    let find = |name: &str| {
+        names
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, b)| b.clone())
+    };
+    assert_eq!(
+        find("binaries/win64/hull_1.dll").unwrap(),
+        b"windows library"
+    );
+    assert_eq!(
+        find("binaries/linux64/hull_1.so").unwrap(),
+        b"linux library"
+    );
     let linux_only = dir.join("linux.fmu");
     wetmodes::packaging::write_fmu(&model_file, &linux_only, "hull_1", &so).unwrap();
     assert!(

@@ -395,8 +395,7 @@ pub fn write_fmu_for_platforms(
         entries.push((&windows_entry, bytes));
     }
     entries.push((&resource_entry, &model_bytes));
-    let archive = build_archive(&entries)
-    .map_err(|error| PackagingError::Archive {
+    let archive = build_archive(&entries).map_err(|error| PackagingError::Archive {
         path: output.to_path_buf(),
         error,
     })?;
