@@ -48,8 +48,9 @@ pub fn read(path: &Path) -> Result<FeMesh, ReadError> {
         })?;
     let count = *count as usize;
     let _ = sym_line;
-    // The vertex stream, with the line of each number.
-    let mut numbers = Vec::with_capacity(12 * count);
+    // The vertex stream, with the line of each number (not reserved from NPAN, which a short
+    // file may give as anything).
+    let mut numbers = Vec::new();
     for (i, line) in lines {
         for token in line.split_whitespace() {
             let x = token
@@ -63,14 +64,26 @@ pub fn read(path: &Path) -> Result<FeMesh, ReadError> {
             numbers.push((x, i + 1));
         }
     }
-    if numbers.len() < 12 * count {
+    // 12 × NPAN may not fit a usize (NPAN = 2⁶² would wrap around to 0).
+    let needed = count.checked_mul(12);
+    if needed.is_none_or(|n| numbers.len() < n) {
         return Err(ReadError::Truncated {
             file,
             what: format!(
                 "NPAN = {count} needs {} vertex coordinates, the file has {}",
-                12 * count,
+                needed.map_or_else(|| format!("12 × {count}"), |n| n.to_string()),
                 numbers.len()
             ),
+        });
+    }
+    // A finite coordinate times a finite ULEN can still overflow.
+    if let Some((x, line)) = numbers[..12 * count]
+        .iter()
+        .find(|(x, _)| !(x * ulen).is_finite())
+    {
+        return Err(ReadError::Syntax {
+            at: at(*line),
+            what: format!("coordinate {x} times ULEN = {ulen} is not a finite number"),
         });
     }
     let mut panels: Vec<([[f64; 3]; 4], usize)> = (0..count)
@@ -82,6 +95,7 @@ pub fn read(path: &Path) -> Result<FeMesh, ReadError> {
             ([v(0), v(1), v(2), v(3)], numbers[12 * p].1)
         })
         .collect();
+
     for (mirror, axis) in [(isx, 0), (isy, 1)] {
         if mirror {
             let images: Vec<_> = panels

@@ -117,7 +117,9 @@ pub fn read(path: &Path) -> Result<FeMesh, ReadError> {
                     let [blocks, _, _, _] = lines.numbers::<u64, 4>("the node counts")?.1;
                     for _ in 0..blocks {
                         let [_, _, _, count] = lines.numbers::<u64, 4>("a node block header")?.1;
-                        let mut tags = Vec::with_capacity(count as usize);
+                        // Not reserved from `count`: a short file may claim any count, and
+                        // the tags run out (a truncation error) long before memory would.
+                        let mut tags = Vec::new();
                         for _ in 0..count {
                             tags.push(lines.numbers::<u64, 1>("a node tag")?);
                         }

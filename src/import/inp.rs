@@ -14,6 +14,10 @@ use super::{ElementKind, FeElement, FeMesh, Location, ReadError, ShellShape, rea
 /// Includes nested deeper than this are taken to be a cycle.
 const MAX_INCLUDE_DEPTH: usize = 32;
 
+/// The most ids one `GENERATE` line may give (800 MB of ids; a large ship FE model has ~10⁶
+/// nodes): beyond it the line is an error, not an allocation that aborts the process.
+const MAX_GENERATED_IDS: u64 = 100_000_000;
+
 /// One logical line: continuation lines joined, with the location of its first physical line.
 struct Line {
     at: Location,
@@ -317,6 +321,17 @@ fn set_members(
                 line,
                 format!(
                     "GENERATE {first}, {last}, {step}: needs first ≤ last and an increment ≥ 1"
+                ),
+            ));
+        }
+        // Counted before collecting: a single line may ask for any number of ids.
+        let count = ((last - first) / step).saturating_add(1);
+        if count > MAX_GENERATED_IDS {
+            return Err(syntax(
+                line,
+                format!(
+                    "GENERATE {first}, {last}, {step} gives {count} ids, more than \
+                     {MAX_GENERATED_IDS} (a set larger than any mesh this reader holds)"
                 ),
             ));
         }
