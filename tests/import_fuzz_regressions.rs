@@ -2,7 +2,7 @@
 //! file (an abort or a panic before the fix), overflow a size computation, or accept
 //! coordinates that are not finite once scaled. Each must be a ReadError naming the file, the
 //! line where there is one, and what is wrong. Found while fuzzing the readers
-//! (build/fuzz.sh); see /work/notes/issue-8.md.
+//! (build/fuzz.sh, build/fuzz/README.md).
 
 use std::path::PathBuf;
 
