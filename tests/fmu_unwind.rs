@@ -73,8 +73,9 @@ fn compile(compiler: &str, output: &Path, libs: &[&str]) {
         .args(libs));
 }
 
-fn scratch() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("wetmodes-unwind-{}", std::process::id()));
+/// A scratch folder of the test's own (the two tests run at once in one process).
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wetmodes-unwind-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
@@ -96,7 +97,7 @@ fn a_panic_unwinds_to_catch_unwind_in_the_zig_linked_library() {
     ));
     let built = root()
         .join("target/unwind-probe/x86_64-unknown-linux-gnu/release/libwetmodes_unwind_probe.so");
-    let dir = scratch();
+    let dir = scratch("linux");
     let library = dir.join("libprobe.so");
     std::fs::copy(&built, &library).unwrap();
     // Stripped as build/fmu-library.sh strips the FMU library: the unwind tables must stay.
@@ -132,7 +133,7 @@ fn a_panic_unwinds_to_catch_unwind_in_the_mingw_dll_under_wine() {
     ));
     let built =
         root().join("target/unwind-probe/x86_64-pc-windows-gnu/release/wetmodes_unwind_probe.dll");
-    let dir = scratch();
+    let dir = scratch("win64");
     let library = dir.join("probe.dll");
     std::fs::copy(&built, &library).unwrap();
     run(Command::new("x86_64-w64-mingw32-strip")

@@ -63,5 +63,8 @@ fn an_inp_generate_of_1e13_ids_is_an_error_naming_the_line() {
         "*NODE\n1, 0, 0, 0\n*NSET, NSET=ALL, GENERATE\n1, 10000000000000\n",
     );
     let message = inp::read(&path).unwrap_err().to_string();
-    assert_contains(&message, &["generate.inp, line 4", "GENERATE", "10000000000000"]);
+    assert_contains(
+        &message,
+        &["generate.inp, line 4", "GENERATE", "10000000000000"],
+    );
 }
