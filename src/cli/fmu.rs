@@ -1,4 +1,5 @@
-//! `wetmodes fmu MODEL.json -o NAME.fmu [--fmi-version 2|3] [--model-identifier ID] [--library PATH]`.
+//! `wetmodes fmu MODEL.json -o NAME.fmu [--fmi-version 2|3] [--model-identifier ID] [--library PATH]
+//! [--windows-library PATH]`.
 
 use std::path::PathBuf;
 
@@ -25,6 +26,11 @@ pub struct FmuArgs {
     /// variables, binaries/x86_64-linux/). One archive holds one version: run twice for both.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
     fmi_version: u8,
+    /// The FMU's win64 DLL (binaries/win64/ID.dll). Default: fmu/wetmodes.dll next to this
+    /// executable (the cross build of build/fmu-library.sh) if it is not older than the library;
+    /// without it the FMU has Linux binaries only.
+    #[arg(long)]
+    windows_library: Option<PathBuf>,
 }
 
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
@@ -58,9 +64,32 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         }
     };
     if args.fmi_version == 3 {
+        if let Some(path) = &args.windows_library {
+            return Err(anyhow!(
+                "{}: the FMI 3.0 archive holds the Linux library only (no win64 binary yet)",
+                path.display()
+            ));
+        }
         packaging::fmi3::write_fmu(&args.model, &args.output, &identifier, &library)?;
     } else {
-        packaging::write_fmu(&args.model, &args.output, &identifier, &library)?;
+        let windows_library = match &args.windows_library {
+            Some(path) => Some(path.clone()),
+            None => {
+                let (path, why) = packaging::default_windows_library(&library)?;
+                match &path {
+                    Some(path) => eprintln!("wetmodes: win64 DLL {}: {why}", path.display()),
+                    None => eprintln!("wetmodes: {why}"),
+                }
+                path
+            }
+        };
+        packaging::write_fmu_for_platforms(
+            &args.model,
+            &args.output,
+            &identifier,
+            &library,
+            windows_library.as_deref(),
+        )?;
     }
     eprintln!(
         "wrote {} (FMI {}.0, model identifier {identifier})",
