@@ -69,11 +69,13 @@ fn box_model(divisions: usize, floating: bool) -> wetmodes::model::Model {
 ///  16   655.25     1638.16      506.05        869.80
 ///
 /// Successive differences shrink by 2.3–2.6 per halving (order ≈ 1.3, lower than the smooth
-/// bodies' 2: the potential's gradient is singular, ~ r^(−1/3), along the convex edges).
+/// bodies' 2: the potential's gradient is singular, ~ r^(−1/3), along the convex edges). This is
+/// the scheme on the user's panels (grading toward the edges off); tests/bem_edges.rs checks
+/// the graded one.
 #[test]
 fn box_added_mass_converges_under_refinement() {
     for floating in [false, true] {
-        let [a4, a8, a16] = [4, 8, 16].map(|d| lu(&box_model(d, floating)).matrix);
+        let [a4, a8, a16] = [4, 8, 16].map(|d| lu_ungraded(&box_model(d, floating)).matrix);
         for k in 0..2 {
             let (d1, d2) = (a8[(k, k)] - a4[(k, k)], a16[(k, k)] - a8[(k, k)]);
             assert!(

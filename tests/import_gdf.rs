@@ -32,7 +32,7 @@ fn added_mass(mesh: Mesh) -> nalgebra::DMatrix<f64> {
         solver: Solver::DenseLu,
         progress: None,
         use_symmetry: false,
-        threads: 0,
+        ..Options::default()
     };
     bem::generalized_added_mass(&model, &options)
         .unwrap()

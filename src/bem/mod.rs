@@ -15,6 +15,7 @@
 
 mod assembly;
 mod element;
+mod grading;
 mod kernel;
 mod quadrature;
 mod solve;
@@ -31,6 +32,8 @@ use thiserror::Error;
 use crate::model::{Model, ModelError};
 use kernel::Kernel;
 use symmetry::Split;
+
+pub use grading::EdgeGrading;
 
 /// A sink for progress messages of long computations (the CLI prints them on stderr, the FMU
 /// sends them to the master's logger).
@@ -58,11 +61,15 @@ pub struct Options {
     /// this computation and dropped after it (1: sequential). The result does not depend on it
     /// beyond round-off.
     pub threads: usize,
+    /// Grade the BEM's panels toward sharp edges (bilges, chines, knife-edge stems) for the
+    /// solution; the model's mesh and modes are not changed (see [`EdgeGrading`]). `None`
+    /// solves on the model's panels as they are.
+    pub edge_grading: Option<EdgeGrading>,
 }
 
 impl Default for Options {
     /// GMRES to a relative residual of 1e-8, no progress messages, symmetry used, rayon's
-    /// global pool.
+    /// global pool, grading toward sharp edges by [`EdgeGrading::default`].
     fn default() -> Options {
         Options {
             solver: Solver::Iterative {
@@ -71,6 +78,7 @@ impl Default for Options {
             progress: None,
             use_symmetry: true,
             threads: 0,
+            edge_grading: Some(EdgeGrading::default()),
         }
     }
 }
@@ -178,8 +186,27 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
     // The fields of a Model are public; a model changed by hand must not index out of bounds
     // here (validation of a 10 000-panel mesh takes ~10 ms).
     model.validate(&format!("model \"{}\"", model.name))?;
-    let mesh = &model.mesh;
-    let modes = &model.modes;
+    let graded = options.edge_grading.and_then(|grading| {
+        grading::grade(
+            &model.mesh,
+            &model.modes,
+            &grading,
+            model.fluid.free_surface_z,
+        )
+    });
+    let (mesh, modes) = match &graded {
+        Some(g) => {
+            say(&format!(
+                "BEM: the {} panels graded toward sharp edges into {} ({} nodes for {})",
+                model.mesh.panels.len(),
+                g.mesh.panels.len(),
+                g.mesh.nodes.len(),
+                model.mesh.nodes.len()
+            ));
+            (&g.mesh, &g.modes)
+        }
+        None => (&model.mesh, &model.modes),
+    };
     if let Solver::Iterative { relative_tolerance } = options.solver {
         if !(relative_tolerance > 0.0 && relative_tolerance < 1.0) {
             return Err(BemError::Tolerance {
@@ -308,11 +335,14 @@ fn added_mass_on(model: &Model, options: &Options, par: Par) -> Result<AddedMass
         "BEM: done (assembly {:.2} s, solve {:.2} s, asymmetry {asymmetry:.2e})",
         timings.assembly_s, timings.solve_s
     ));
+    // The user's nodes are the first of a graded mesh.
+    let user_nodes = model.mesh.nodes.len();
+    free_terms.truncate(user_nodes);
     Ok(AddedMass {
         matrix: symmetric,
         asymmetry,
         timings,
-        potentials,
+        potentials: potentials.rows(0, user_nodes).into_owned(),
         free_terms,
         symmetry_used: split.is_split(),
         iterations,

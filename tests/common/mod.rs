@@ -54,6 +54,19 @@ pub fn lu(model: &Model) -> AddedMass {
     solve(model, Solver::DenseLu)
 }
 
+/// Dense LU on the model's panels as they are (no grading toward sharp edges).
+pub fn lu_ungraded(model: &Model) -> AddedMass {
+    bem::generalized_added_mass(
+        model,
+        &Options {
+            solver: Solver::DenseLu,
+            edge_grading: None,
+            ..Options::default()
+        },
+    )
+    .expect("BEM solution")
+}
+
 pub fn relative_error(value: f64, exact: f64) -> f64 {
     (value - exact).abs() / exact.abs()
 }
