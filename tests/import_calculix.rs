@@ -186,7 +186,7 @@ fn wet_frequencies_equal_those_of_the_same_structure_given_as_json() {
                 solver: Solver::DenseLu,
                 progress: None,
                 use_symmetry: false,
-                threads: 0,
+                ..Options::default()
             },
         )
         .unwrap();

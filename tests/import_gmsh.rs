@@ -78,6 +78,9 @@ fn added_mass(model: &Model) -> nalgebra::DMatrix<f64> {
         progress: None,
         use_symmetry: false,
         threads: 0,
+        // The meshes compared here differ in their panels (triangles, quads); the comparison is
+        // of the import, on the panels as imported.
+        edge_grading: None,
     };
     bem::generalized_added_mass(model, &options).unwrap().matrix
 }

@@ -8,6 +8,29 @@
 //! `WETMODES_EDGES_LEVELS=0,2` (0: grading off) choose the runs.
 //!
 //! Times are wall clock on the shared 2-core machine (other builds running): noisy by 2–3×.
+//!
+//! Measured 2026-12-16 (RAYON_NUM_THREADS=2, load average 8–10 from four other helpers'
+//! builds; GMRES to 1e-10). Errors against the Richardson references of tests/bem_edges.rs
+//! (the mean of the limits extrapolated from k = 4, 8, 16 on the user's panels and graded):
+//!
+//!   barge, default grading (2 levels, waterline graded since sway crosses it)
+//!   k  user panels  BEM panels  nodes  assembly_s  heave    sway     roll     twist
+//!   4     1056        1056      1117     0.37     −2.42 %  −7.93 %  −16.2 %  −17.2 %  off
+//!   4     1056        1920      1989     1.40     −0.87 %  −2.61 %  −5.02 %  −5.35 %  graded
+//!   8     4224        4224      4345     4.03     −0.98 %  −2.75 %  −6.77 %  −7.25 %  off
+//!   8     4224        5872      6001     7.10     −0.36 %  −1.11 %  −2.40 %  −2.57 %  graded
+//!  16    16896       16896     17137    30.0      −0.40 %  −0.99 %  −2.85 %  −3.07 %  off
+//!  16    16896       20112     20361    46.6      −0.15 %  −0.45 %  −1.13 %  −1.23 %  graded
+//!
+//!   at k = 8, edges only (waterline not graded): sway −1.69 %; with 4 levels −0.26, −1.53,
+//!   −1.71, −1.84 % (6 592 panels, 10.6 s), 6 levels −0.24, −1.51, −1.60, −1.72 % (7 920
+//!   panels, 20 s): deeper fixed grading gains little and does not raise the order.
+//!   A finer near-singular quadrature (NEAR_RATIO 4, FAR_RATIO 8, 6 × 6 near rule, Duffy 12)
+//!   moved every entry by ≤ 1.6e-6 relative at k = 4, graded or not: not the error.
+//!
+//!   cube 2 m, unbounded (surge, roll): k = 16 (1 536 panels) off −2.38 %, −10.7 %; graded
+//!   (2 400 panels) −0.88 %, −3.82 %; k = 32 (6 144) off −0.95 %, −4.63 %; graded (7 776)
+//!   −0.37 %, −1.92 %. Assembly 0.36 → 0.73 s (k = 16), 2.4 → 4.1 s (k = 32).
 
 use wetmodes::bem::{self, EdgeGrading, Options, Solver};
 use wetmodes::example::bodies;
