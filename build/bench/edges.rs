@@ -5,7 +5,8 @@
 //! unbounded fluid (surge, roll). For each refinement k of the user's mesh it prints the
 //! diagonal of A, the panels and nodes the BEM solved on and the assembly time, with grading off
 //! and on. `WETMODES_EDGES_BODY=barge|cube`, `WETMODES_EDGES_K=2,4,8`,
-//! `WETMODES_EDGES_LEVELS=0,2` (0: grading off) choose the runs.
+//! `WETMODES_EDGES_LEVELS=0,2` (0: grading off) choose the runs; `WETMODES_EDGES_MODEL=file`
+//! runs a model file instead (e.g. the bundled ship from `wetmodes example container-ship`).
 //!
 //! Times are wall clock on the shared 2-core machine (other builds running): noisy by 2–3×.
 //!
@@ -91,9 +92,19 @@ fn list(name: &str, default: &str) -> Vec<usize> {
 fn main() {
     let body = std::env::var("WETMODES_EDGES_BODY").unwrap_or_else(|_| "barge".into());
     let make: fn(usize) -> Model = if body == "cube" { cube } else { barge };
+    let file = std::env::var_os("WETMODES_EDGES_MODEL").map(std::path::PathBuf::from);
+    let file_model = file
+        .as_deref()
+        .map(|path| Model::from_file(path).expect("a valid model file"));
+    let body = file_model.as_ref().map_or(body, |m| m.name.clone());
+    let sizes = if file_model.is_some() {
+        vec![0]
+    } else {
+        list("WETMODES_EDGES_K", "2,4,8")
+    };
     for levels in list("WETMODES_EDGES_LEVELS", "0,2") {
-        for k in list("WETMODES_EDGES_K", "2,4,8") {
-            let model = make(k);
+        for &k in &sizes {
+            let model = file_model.clone().unwrap_or_else(|| make(k));
             let options = Options {
                 solver: Solver::Iterative {
                     relative_tolerance: 1e-10,
