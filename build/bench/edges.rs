@@ -2,9 +2,9 @@
 //!
 //! Bodies: a floating box barge 60 × 12 × 5 m draught with square bilges (modes heave, sway,
 //! roll about the waterline centre, twist: roll growing linearly along x), a cube of 2 m in
-//! unbounded fluid (surge, roll). For each refinement k of the user's mesh it prints the
+//! unbounded fluid (surge, roll), a Wigley hull (see [`wigley`]). For each refinement k of the user's mesh it prints the
 //! diagonal of A, the panels and nodes the BEM solved on and the assembly time, with grading off
-//! and on. `WETMODES_EDGES_BODY=barge|cube`, `WETMODES_EDGES_K=2,4,8`,
+//! and on. `WETMODES_EDGES_BODY=barge|cube|wigley`, `WETMODES_EDGES_K=2,4,8`,
 //! `WETMODES_EDGES_LEVELS=0,2` (0: grading off) choose the runs; `WETMODES_EDGES_MODEL=file`
 //! runs a model file instead (e.g. the bundled ship from `wetmodes example container-ship`).
 //!
@@ -32,6 +32,15 @@
 //!   cube 2 m, unbounded (surge, roll): k = 16 (1 536 panels) off −2.38 %, −10.7 %; graded
 //!   (2 400 panels) −0.88 %, −3.82 %; k = 32 (6 144) off −0.95 %, −4.63 %; graded (7 776)
 //!   −0.37 %, −1.92 %. Assembly 0.36 → 0.73 s (k = 16), 2.4 → 4.1 s (k = 32).
+//!
+//!   Wigley (k = 2, 4, 8, 16: 128 … 8 192 panels), ungraded: heave and vertical bending converge
+//!   at order 2.0 (limits 2.5215e7 kg, 1.4653e6 kg·m²), torsion at 1.04, horizontal bending at
+//!   1.11 (limits 5.48e7, 8.162e5). The default grading changes only horizontal bending, by
+//!   +0.05 % at k = 16 (the waterline): its stem and keel lose their grading to the conformity
+//!   rule, since the foot of the stem and of the stern are triangles, which are not graded.
+//!   Grading triangles too (an experiment, not kept: it broke the mirror symmetry of the ship's
+//!   triangles) gave torsion −9.7 / −4.6 % and horizontal bending −5.5 / −2.6 % at k = 8 / 16
+//!   against −12.9 / −6.1 % and −8.1 / −3.7 % ungraded: ratios 0.68–0.75, order unchanged.
 
 use wetmodes::bem::{self, EdgeGrading, Options, Solver};
 use wetmodes::example::bodies;
@@ -81,6 +90,82 @@ fn cube(k: usize) -> Model {
     model(mesh, None, shapes)
 }
 
+/// A Wigley hull y = ±B/2 (1 − (2x/L)²)(1 − (z/T)²), L 171 m, B 28 m, T 10 m, floating, with
+/// [8k, 2k] panels (length, depth) a side; knife edges at the stem, the stern and the keel.
+/// Modes: heave, 2-node vertical bending w = (2x/L)² − ⅓, torsion θ = 2x/L about the waterline
+/// centre line, 2-node horizontal bending.
+fn wigley(k: usize) -> Model {
+    let (length, breadth, draught) = (171.0, 28.0, 10.0);
+    let (nx, nz) = (8 * k, 2 * k);
+    let mut nodes = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    let mut node = |side: usize, i: usize, j: usize, nodes: &mut Vec<[f64; 3]>| -> usize {
+        // Stem, stern and keel nodes (y = 0) are shared by the two sides.
+        let side = if i == 0 || i == nx || j == nz {
+            0
+        } else {
+            side
+        };
+        *index.entry((side, i, j)).or_insert_with(|| {
+            let x = length * (i as f64 / nx as f64 - 0.5);
+            let z = -draught * j as f64 / nz as f64;
+            let half =
+                0.5 * breadth * (1.0 - (2.0 * x / length).powi(2)) * (1.0 - (z / draught).powi(2));
+            let y = if side == 1 { -half } else { half };
+            nodes.push([x, if j == nz || i == 0 || i == nx { 0.0 } else { y }, z]);
+            nodes.len() - 1
+        })
+    };
+    let mut panels = Vec::new();
+    for side in [0, 1] {
+        for i in 0..nx {
+            for j in 0..nz {
+                // At the foot of the stem and of the stern three corners lie on y = 0: the
+                // cell is the triangle with the fourth (the rest is the zero-thickness plane).
+                let corners = if j + 1 == nz && i == 0 {
+                    [(i, j), (i + 1, j), (i + 1, j + 1), (i + 1, j + 1)]
+                } else if j + 1 == nz && i + 1 == nx {
+                    [(i, j), (i + 1, j), (i, j + 1), (i, j + 1)]
+                } else {
+                    [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)]
+                };
+                let c = corners.map(|(a, b)| node(side, a, b, &mut nodes));
+                panels.push(if side == 0 {
+                    c
+                } else if c[3] == c[2] {
+                    [c[0], c[2], c[1], c[1]]
+                } else {
+                    [c[0], c[3], c[2], c[1]]
+                });
+            }
+        }
+    }
+    let mesh = Mesh { nodes, panels };
+    let shapes = vec![
+        ("heave", rigid(&mesh, |_| [0.0, 0.0, 1.0])),
+        (
+            "vbend",
+            rigid(&mesh, |x| {
+                [0.0, 0.0, (2.0 * x[0] / length).powi(2) - 1.0 / 3.0]
+            }),
+        ),
+        (
+            "torsion",
+            rigid(&mesh, |x| {
+                let t = 2.0 * x[0] / length;
+                [0.0, -x[2] * t, x[1] * t]
+            }),
+        ),
+        (
+            "hbend",
+            rigid(&mesh, |x| {
+                [0.0, (2.0 * x[0] / length).powi(2) - 1.0 / 3.0, 0.0]
+            }),
+        ),
+    ];
+    model(mesh, Some(0.0), shapes)
+}
+
 fn list(name: &str, default: &str) -> Vec<usize> {
     std::env::var(name)
         .unwrap_or_else(|_| default.to_string())
@@ -91,7 +176,11 @@ fn list(name: &str, default: &str) -> Vec<usize> {
 
 fn main() {
     let body = std::env::var("WETMODES_EDGES_BODY").unwrap_or_else(|_| "barge".into());
-    let make: fn(usize) -> Model = if body == "cube" { cube } else { barge };
+    let make: fn(usize) -> Model = match body.as_str() {
+        "cube" => cube,
+        "wigley" => wigley,
+        _ => barge,
+    };
     let file = std::env::var_os("WETMODES_EDGES_MODEL").map(std::path::PathBuf::from);
     let file_model = file
         .as_deref()
