@@ -35,12 +35,14 @@
 //!
 //!   Wigley (k = 2, 4, 8, 16: 128 … 8 192 panels), ungraded: heave and vertical bending converge
 //!   at order 2.0 (limits 2.5215e7 kg, 1.4653e6 kg·m²), torsion at 1.04, horizontal bending at
-//!   1.11 (limits 5.48e7, 8.162e5). The default grading changes only horizontal bending, by
-//!   +0.05 % at k = 16 (the waterline): its stem and keel lose their grading to the conformity
-//!   rule, since the foot of the stem and of the stern are triangles, which are not graded.
-//!   Grading triangles too (an experiment, not kept: it broke the mirror symmetry of the ship's
-//!   triangles) gave torsion −9.7 / −4.6 % and horizontal bending −5.5 / −2.6 % at k = 8 / 16
-//!   against −12.9 / −6.1 % and −8.1 / −3.7 % ungraded: ratios 0.68–0.75, order unchanged.
+//!   1.11 (limits 5.481e7, 8.162e5). Graded (the feet of stem and stern are triangles, graded
+//!   as collapsed quads): torsion order 1.24, limit 5.439e7; horizontal bending 1.21, 8.144e5.
+//!   Against the means (5.460e7, 8.153e5; the two limits differ by 0.8 % and 0.2 %), at
+//!   k = 8 / 16 (2 048 / 8 192 panels; graded 2 696 / 9 480): torsion −12.7 / −5.97 % ungraded,
+//!   −6.06 / −2.79 % graded; horizontal bending −8.03 / −3.66 %, −3.58 / −1.61 %: ratios
+//!   0.44–0.48. Heave and vertical bending move by < 0.04 % (ratio 0.95: not edge-limited).
+//!   Before triangles were graded (conformity then ungraded the whole stem and keel) grading
+//!   changed only horizontal bending, by +0.05 % at k = 16 (the waterline).
 
 use wetmodes::bem::{self, EdgeGrading, Options, Solver};
 use wetmodes::example::bodies;

@@ -17,8 +17,11 @@
 //! A panel side is a sharp edge if the normals of its two panels, at the side's midpoint, differ
 //! by more than [`EdgeGrading::min_angle_deg`]. The split must stay conforming (no hanging
 //! nodes): a panel side is split alike by both its panels, or by neither; where the two would
-//! differ (an edge that ends at a node, a triangle beside a graded quad) both panels give up the
-//! grading in that direction, repeated until the mesh is conforming.
+//! differ (an edge that ends at a node) both panels give up the grading in that direction,
+//! repeated until the mesh is conforming. A triangle (n4 = n3) is split like a quad whose side
+//! t = 1 is collapsed: its strips next to that corner are triangles. (On a triangulated face the
+//! diagonal two triangles share often gets different breakpoints from each, and then neither is
+//! graded across it: raising the grading of the neighbour instead is not done.)
 
 use std::collections::HashMap;
 
@@ -109,6 +112,8 @@ pub(crate) fn grade(
         return None;
     }
     let tolerance = mesh.length_tolerance();
+    let canonical = with_canonical_triangles(mesh);
+    let mesh = &canonical;
     let panels = &mesh.panels;
     // The panels on each side, keyed by its nodes (lower index first).
     let key = |a: usize, b: usize| (a.min(b), a.max(b));
@@ -157,11 +162,7 @@ pub(crate) fn grade(
     let waterline: Vec<(usize, usize)> = sides
         .values()
         .filter_map(|users| match users[..] {
-            [(p, k)]
-                if !Mesh::is_triangle(&panels[p])
-                    && on_surface(panels[p][k])
-                    && on_surface(panels[p][(k + 1) % 4]) =>
-            {
+            [(p, k)] if on_surface(panels[p][k]) && on_surface(panels[p][(k + 1) % 4]) => {
                 Some((p, k))
             }
             _ => None,
@@ -178,9 +179,6 @@ pub(crate) fn grade(
     }
     for users in sides.values() {
         if let [(p, k), (q, l)] = users[..] {
-            if Mesh::is_triangle(&panels[p]) || Mesh::is_triangle(&panels[q]) {
-                continue;
-            }
             let cos = dot(midpoint_normal(p, k), midpoint_normal(q, l));
             if cos < cos_min {
                 mark(&mut grade, p, k);
@@ -191,9 +189,6 @@ pub(crate) fn grade(
     // A side's breakpoints, as fractions from its lower-numbered node.
     let on_side = |grade: &[[Toward; 2]], p: usize, k: usize| -> Vec<f64> {
         let panel = panels[p];
-        if Mesh::is_triangle(&panel) {
-            return vec![0.0, 1.0];
-        }
         let direction = if k % 2 == 0 { 0 } else { 1 };
         let mut u: Vec<f64> = grade[p][direction]
             .breakpoints(grading.levels)
@@ -259,6 +254,41 @@ fn crosses_waterline(
     })
 }
 
+/// The mesh with each triangle's corners rotated (orientation kept) so that its collapsed
+/// corner, the one its strips next to side t = 1 close on, is the corner opposite its longest
+/// side; ties go to the least (x, |y|, z). The choice is geometric, so mirror-image triangles
+/// written with different repeated nodes are graded into mirror-image strips.
+fn with_canonical_triangles(mesh: &Mesh) -> Mesh {
+    let panels = mesh
+        .panels
+        .iter()
+        .map(|&panel| {
+            if !Mesh::is_triangle(&panel) {
+                return panel;
+            }
+            let v = [panel[0], panel[1], panel[2]];
+            let opposite = |k: usize| {
+                let (a, b) = (mesh.nodes[v[(k + 1) % 3]], mesh.nodes[v[(k + 2) % 3]]);
+                let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                dot(d, d)
+            };
+            let key = |k: usize| {
+                let x = mesh.nodes[v[k]];
+                (opposite(k), -x[0], -x[1].abs(), -x[2])
+            };
+            let apex = (0..3)
+                .max_by(|&a, &b| key(a).partial_cmp(&key(b)).expect("finite coordinates"))
+                .expect("three corners");
+            let (a, b, c) = (v[(apex + 1) % 3], v[(apex + 2) % 3], v[apex]);
+            [a, b, c, c]
+        })
+        .collect();
+    Mesh {
+        nodes: mesh.nodes.clone(),
+        panels,
+    }
+}
+
 /// Where a node of the graded mesh lies in the user's mesh (so that panels sharing it find it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Place {
@@ -295,6 +325,10 @@ fn subdivide(mesh: &Mesh, modes: &[DryMode], grade: &[[Toward; 2]], levels: usiz
             };
             if let Some(c) = corner {
                 return panel[c];
+            }
+            // A triangle's side t = 1 is its collapsed corner.
+            if j == last.1 && Mesh::is_triangle(panel) {
+                return panel[2];
             }
             // On a side: (side, parameter from its first corner).
             let side = if j == 0 {
@@ -389,19 +423,48 @@ mod tests {
     /// The closed box is graded along all its edges into a watertight, conforming mesh (every
     /// side shared by exactly two panels) of the same surface, with the user's nodes first and a
     /// linear mode field interpolated exactly.
+    /// The same closed box with every other panel split into two triangles written with
+    /// different repeated corners.
+    fn half_triangulated_box() -> Mesh {
+        let mut mesh = bodies::box_barge(2.0, 1.0, 1.0, [4, 2, 2], false);
+        let panels = std::mem::take(&mut mesh.panels);
+        for (p, [a, b, c, d]) in panels.into_iter().enumerate() {
+            if p % 2 == 0 {
+                mesh.panels.extend([[a, b, c, c], [c, d, a, a]]);
+            } else {
+                mesh.panels.push([a, b, c, d]);
+            }
+        }
+        mesh
+    }
+
     #[test]
     fn graded_closed_box_is_conforming_and_interpolates_exactly() {
-        let mesh = bodies::box_barge(2.0, 1.0, 1.0, [4, 2, 2], false);
+        // Every panel of the 4 × 2 × 2 box touches an edge, most of them two: the quads give
+        // 6.6 times their number. Half triangulated, 1.4 times: the diagonal a triangle shares
+        // with its twin carries both triangles' breakpoints, which differ, so the conformity
+        // rule drops the grading of many (a known limit, see the module doc).
+        for (mesh, factor) in [
+            (bodies::box_barge(2.0, 1.0, 1.0, [4, 2, 2], false), 6.0),
+            (half_triangulated_box(), 1.3),
+        ] {
+            check_graded_box(mesh, factor);
+        }
+    }
+
+    fn check_graded_box(mesh: Mesh, factor: f64) {
         let mode = linear_mode(&mesh);
         let graded = grade(&mesh, &[mode], &EdgeGrading::default(), None).expect("graded");
-        // Every panel of the 4 × 2 × 2 box touches an edge: 2 × 2 of them at corners.
-        assert!(graded.mesh.panels.len() > 3 * mesh.panels.len());
+        let ratio = graded.mesh.panels.len() as f64 / mesh.panels.len() as f64;
+        assert!(ratio > factor, "{ratio}");
         assert_eq!(graded.mesh.nodes[..mesh.nodes.len()], mesh.nodes[..]);
         let mut sides: HashMap<(usize, usize), usize> = HashMap::new();
         for panel in &graded.mesh.panels {
             for k in 0..4 {
                 let (a, b) = (panel[k], panel[(k + 1) % 4]);
-                *sides.entry((a.min(b), a.max(b))).or_default() += 1;
+                if a != b {
+                    *sides.entry((a.min(b), a.max(b))).or_default() += 1;
+                }
             }
         }
         assert!(sides.values().all(|&n| n == 2), "hanging nodes or holes");
@@ -413,7 +476,8 @@ mod tests {
                 })
                 .sum()
         };
-        // Flat rectangles: the centre normal's length is the exact area.
+        // Flat rectangles and triangles (as collapsed quads): the centre normal's length is the
+        // exact area.
         assert!((area(&graded.mesh) - area(&mesh)).abs() < 1e-12 * area(&mesh));
         let exact = linear_mode(&graded.mesh);
         for (u, v) in graded.modes[0].shape.iter().zip(&exact.shape) {
