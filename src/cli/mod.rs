@@ -53,6 +53,17 @@ enum Command {
         /// The 12 flexible modes only: no rigid-body modes, no hydrostatic restoring.
         #[arg(long)]
         flexible_only: bool,
+        /// The dry modes of the shell FE model from CalculiX results in this directory
+        /// (CONDITION-DENSITY.inp and .frd, as build/regenerate-container-ship.sh writes them)
+        /// instead of the beam's.
+        #[arg(long)]
+        fe_dir: Option<PathBuf>,
+        /// The shell model's density (with --fe-dir).
+        #[arg(long, value_enum, default_value = "full")]
+        fe_density: example::ShellDensityArg,
+        /// One loading condition only (with --fe-dir); both by default.
+        #[arg(long, value_enum)]
+        condition: Option<example::ConditionArg>,
     },
     /// Package a model as an FMI 2.0 co-simulation FMU.
     Fmu(fmu::FmuArgs),
@@ -94,7 +105,15 @@ pub fn main() -> ExitCode {
         Command::PaperTables {
             mesh,
             flexible_only,
-        } => paper_tables::run(mesh, flexible_only),
+            fe_dir,
+            fe_density,
+            condition,
+        } => match fe_dir {
+            Some(dir) => {
+                paper_tables::run_shell(mesh, &dir, fe_density.into(), condition.map(Into::into))
+            }
+            None => paper_tables::run(mesh, flexible_only),
+        },
         Command::Fmu(args) => fmu::run(&args),
         Command::Model { command } => model::run(command),
         Command::Import(args) => import::run(&args),

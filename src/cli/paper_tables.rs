@@ -1,12 +1,15 @@
 //! `wetmodes paper-tables [--mesh M] [--flexible-only]`: the container ship's dry and wet frequencies beside the
 //! reference paper's Tables 3 and 4.
 
+use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::Context;
 
 use wetmodes::bem;
-use wetmodes::example::container_ship::{self, Condition, MeshDensity, paper};
+use wetmodes::example::container_ship::shell::{self, ShellDensity};
+use wetmodes::example::container_ship::{self, Condition, MeshDensity, paper, shell_modes};
+use wetmodes::import;
 use wetmodes::wet;
 
 use super::example::{MeshArg, generated};
@@ -39,6 +42,83 @@ pub fn run(mesh: MeshArg, flexible_only: bool) -> anyhow::Result<()> {
         if !flexible_only {
             println!("{}", paper::format_rigid_body(&model, &analysis));
         }
+    }
+    Ok(())
+}
+
+/// `wetmodes paper-tables --fe-dir DIR [--fe-density D] [--mesh M]`: both conditions with the
+/// shell FE model's dry modes (CalculiX results in DIR), the mode characters, then the BEM and
+/// the wet analysis beside the paper's Tables 3 and 4 (floating freely).
+pub fn run_shell(
+    mesh: MeshArg,
+    dir: &Path,
+    density: ShellDensity,
+    only: Option<Condition>,
+) -> anyhow::Result<()> {
+    let mesh_density = MeshDensity::from(mesh);
+    for condition in Condition::ALL
+        .into_iter()
+        .filter(|c| only.is_none_or(|o| o == *c))
+    {
+        let stem = dir.join(format!("{}-{}", condition.name(), density.name()));
+        let deck = shell::deck(condition, density)?;
+        let (fe, _) = import::read_mesh(&stem.with_extension("inp"))?;
+        let modes = import::read_modes(&stem.with_extension("frd"))?;
+        let (model, report) = shell_modes::model(
+            condition,
+            mesh_density,
+            &deck,
+            &fe,
+            &modes,
+            container_ship::dry_modes::MODE_COUNT,
+        )?;
+        println!(
+            "{} condition, shell FE model: {} nodes, {} S4 shells, steel {:.1} t, total {:.1} t",
+            condition.name(),
+            deck.nodes,
+            deck.shells,
+            deck.steel_mass / 1000.0,
+            deck.mass_properties.mass / 1000.0
+        );
+        println!(
+            "FE mode      Hz  lateral vertical twist distortion axial  kind / name in the model"
+        );
+        for r in &report {
+            let c = &r.character;
+            println!(
+                "{:7} {:7.3} {:8.1} {:8.1} {:5.1} {:10.1} {:5.1}  {}",
+                r.number,
+                r.frequency_hz,
+                100.0 * c.lateral,
+                100.0 * c.vertical,
+                100.0 * c.twist,
+                100.0 * c.distortion,
+                100.0 * c.axial,
+                match (&r.name, r.frequency_hz < shell_modes::RIGID_BELOW_HZ) {
+                    (Some(name), _) => name.clone(),
+                    (None, true) => "rigid body (replaced by the exact rigid-body modes)".into(),
+                    (None, false) => format!("{:?}, left out", r.kind),
+                }
+            );
+        }
+        let options = bem::Options {
+            progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
+            ..bem::Options::default()
+        };
+        let added_mass = bem::generalized_added_mass(&model, &options)
+            .with_context(|| format!("{}: BEM", model.name))?;
+        let analysis = wet::analyze_model(&model, &added_mass.matrix)
+            .with_context(|| format!("{}: wet analysis", model.name))?;
+        let rows = paper::compare(condition, &model, &analysis)?;
+        let title = format!(
+            "{} condition, shell FE dry modes ({} panels, paper {}; draught {:.3} m)",
+            condition.name(),
+            model.mesh.panels.len(),
+            paper::panel_count(condition),
+            container_ship::draught(condition)?
+        );
+        println!("{}", paper::format_table(&title, &rows));
+        println!("{}", paper::format_rigid_body(&model, &analysis));
     }
     Ok(())
 }

@@ -9,6 +9,8 @@
 //! - [`dry_modes`]: the beam modes as displacements of the mesh nodes.
 //! - [`paper`]: the paper's Tables 3 and 4 and the comparison with them.
 //! - [`rigid_body`]: the mass properties from the beam's mass, for the rigid-body modes.
+//! - [`shell`]: the 3-D shell FE model of the structure as a CalculiX deck.
+//! - [`shell_modes`]: the shell model's CalculiX modes as a model (characters, mapping).
 //!
 //! The full-load condition floats at the design draught of 10 m (where the hull's displacement
 //! equals its weight, 31 593 t); the ballast condition (20 783.5 t) floats at the even-keel
@@ -22,6 +24,8 @@ pub mod loading;
 pub mod mesh;
 pub mod paper;
 pub mod rigid_body;
+pub mod shell;
+pub mod shell_modes;
 
 pub use loading::Condition;
 
@@ -92,6 +96,9 @@ pub enum GenerateError {
     TooFewModes { found: usize },
     #[error("container ship: {0}")]
     Model(ModelError),
+    /// The shell model's masses could not be placed.
+    #[error("container ship shell model: {0}")]
+    ShellMass(String),
     /// A mode of the paper's tables without a counterpart in the model.
     #[error("the model has no mode {order} of the {family:?} family (for the paper's {label})")]
     NoMatchingMode {

@@ -1,0 +1,960 @@
+//! The container ship as a 3-D shell FE model: a deterministic CalculiX (Abaqus dialect) input
+//! deck of S4 shells with the ship's structure, the loading condition's masses as `*MASS`
+//! point elements, and a free–free `*FREQUENCY` step.
+//!
+//! The structure is one structured grid on the existing hull form ([`super::hull`]): at every
+//! station x the section grid has columns i = −8…8 (fractions [`COLUMNS`] of the half-breadth at
+//! each height, so the grid follows the hull) and levels j = 0…11 (heights [`LEVELS`] above the
+//! keel). The members are lines of that grid, extruded between stations, and grid cells in the
+//! plane of a station:
+//!
+//! - outer shell: the bottom (level 0) and the bilge and side (column ±8), the sheer strake
+//!   (column ±8, levels 10–11) thicker; closing plates at the AP and the FP;
+//! - double bottom: the inner bottom (level 2, 1.6 m), the centre girder, side girders at 4 m
+//!   and 8 m and the foot of the inner side (columns 0, ±2, ±4, ±6 up to level 2) and floors
+//!   (the double-bottom cells at every station);
+//! - double side: the inner side (column ±6, 2.2 m inboard of the shell at midship), stringers
+//!   at 5.5 m, 9.5 m and 13.0 m (the torsion box bottom), transverse webs at every station;
+//! - upper deck: in the holds only the deck strips outboard of the inner side (the torsion
+//!   boxes' top), with the hatch coamings (column ±6, 1.8 m above the deck) and the hatch
+//!   openings between them; full-width cross-deck strips over the station interval forward of
+//!   each hold bulkhead; a full-width deck in the engine room and the fore body;
+//! - transverse bulkheads (all cells of the section) at [`BULKHEADS`].
+//!
+//! Stiffeners are smeared into **equivalent isotropic thicknesses**: plate thickness plus the
+//! stiffeners' cross-section area per unit width (for longitudinally stiffened plating), or the
+//! web plate's thickness times its spacing over the station spacing (floors, webs). The values
+//! ([`THICKNESSES`]) are those of a ~2 000–2 500 TEU open-deck container ship of 171 m (see the
+//! table's sources). Steel E = 206 GPa, ν = 0.3, 7 850 kg/m³.
+//!
+//! Masses: the shells' steel, plus per lightweight and deadweight item of [`super::loading`] an
+//! equal `*MASS` at every node of its region ([`Region`]) within its length. The hull steel
+//! items carry the steel that the equivalent plates do not (brackets, welds, outfit steel):
+//! their mass less the shells' steel in their length. Cargo sits on the inner-bottom nodes of
+//! the holds, as in the paper.
+//!
+//! Coordinates as the condition's panel mesh: x forward from the AP, y to port, z = ζ − T up
+//! from the waterline of the condition's even-keel draught T. SI units (m, kg, s, N, Pa).
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use super::hull::{self, DEPTH, LENGTH};
+use super::loading::{Condition, MassItem};
+use super::{GenerateError, draught};
+use crate::model::MassProperties;
+
+/// Young's modulus of steel in Pa.
+pub const YOUNGS_MODULUS: f64 = 2.06e11;
+/// Poisson's ratio of steel.
+pub const POISSON_RATIO: f64 = 0.3;
+/// Density of steel in kg/m³.
+pub const STEEL_DENSITY: f64 = 7850.0;
+
+/// The section grid's columns: fractions of the half-breadth at each level (port half; the
+/// starboard columns are the mirror image). Centre girder 0, side girders at 2 and 4 (4 m and
+/// 8 m at midship), inner side at 6 (11.8 m, 2.2 m inboard), outer shell at 8.
+pub const COLUMNS: [f64; 9] = [
+    0.0,
+    2.0 / 14.0,
+    4.0 / 14.0,
+    6.0 / 14.0,
+    8.0 / 14.0,
+    9.9 / 14.0,
+    11.8 / 14.0,
+    12.9 / 14.0,
+    1.0,
+];
+/// The column of the inner side (longitudinal bulkhead of the holds, hatch coaming).
+pub const INNER_SIDE: usize = 6;
+/// The columns of the double-bottom girders.
+pub const GIRDERS: [usize; 4] = [0, 2, 4, 6];
+/// The section grid's levels: heights above the keel in m. Inner bottom at 1.6 m (level 2),
+/// stringers at 5.5, 9.5, 13.0 m (levels 5, 7, 9), upper deck at D = 16.1 m (level 11).
+pub const LEVELS: [f64; 12] = [
+    0.0, 0.8, 1.6, 2.5, 3.55, 5.5, 7.5, 9.5, 11.25, 13.0, 14.55, 16.1,
+];
+/// The level of the inner bottom.
+pub const INNER_BOTTOM: usize = 2;
+/// The levels of the wing-tank stringers (the highest is the torsion box bottom).
+pub const STRINGERS: [usize; 3] = [5, 7, 9];
+/// The level of the upper deck.
+pub const DECK: usize = 11;
+/// Height of the hatch coamings above the deck in m.
+pub const COAMING_HEIGHT: f64 = 1.8;
+/// The smallest half-breadth of the structural grid in m: the hull closes on the centreline at
+/// the perpendiculars, where the grid keeps a 1 m wide sternpost and stem (closing plates) so
+/// that no element degenerates.
+pub const MIN_HALF_BREADTH: f64 = 0.5;
+
+/// Transverse bulkheads, m from the AP: aft peak, engine room forward (= first hold aft),
+/// the hold bulkheads, the last hold's forward end and the collision bulkhead; the AP and FP
+/// closing plates are added.
+pub const BULKHEADS: [f64; 8] = [12.0, 32.0, 57.0, 82.0, 107.0, 132.0, 152.0, 160.0];
+/// The cargo holds run from here (engine room forward bulkhead) …
+pub const HOLDS_AFT: f64 = 32.0;
+/// … to here (forward end of the last hold) m from the AP.
+pub const HOLDS_FORWARD: f64 = 152.0;
+
+/// The members of the structure, each one element set with its equivalent thickness.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Member {
+    BottomShell,
+    BilgeAndSide,
+    SheerStrake,
+    EndPlates,
+    InnerBottom,
+    Girders,
+    InnerSide,
+    Stringers,
+    DeckStrips,
+    CrossDeck,
+    Coamings,
+    Bulkheads,
+    Floors,
+    Webs,
+}
+
+/// Equivalent thickness in m of each member, and where it comes from.
+///
+/// Plates of a ~2 000–2 500 TEU open-deck container ship of 171 m × 28 m × 16.1 m: bottom
+/// 16 mm, side 15 mm, inner bottom 15 mm, inner side 12 mm, girders 13 mm, floors and webs
+/// 11–12 mm, stringers 11 mm, upper deck strip 30 mm and coaming 25 mm (high-tensile steel),
+/// bulkheads 12 mm (scantlings of this order follow the class rules' minimum and section-
+/// modulus requirements for L ≈ 170 m, e.g. DNV Pt.3 Ch.3, and the midship sections of
+/// container ships of this size in Okumoto et al., *Design of Ship Hull Structures*, 2009;
+/// assumed, not taken from the paper, which gives none). Longitudinal stiffeners add their area
+/// per width: bottom and inner bottom HP 280×12 at 0.8 m (+4.5 mm), side and inner side
+/// HP 220×10 at 0.8 m (+3 mm), deck strip flat bars (+5 mm). Floors and webs (every 3.2 m in a
+/// real ship) are modelled at every station (≈ 1.6–2 m) with the thickness scaled by the
+/// spacing ratio and a lightening-hole allowance. Not tuned.
+pub const THICKNESSES: [(Member, f64); 14] = [
+    (Member::BottomShell, 0.0205),
+    (Member::BilgeAndSide, 0.018),
+    (Member::SheerStrake, 0.025),
+    (Member::EndPlates, 0.10),
+    (Member::InnerBottom, 0.0195),
+    (Member::Girders, 0.013),
+    (Member::InnerSide, 0.015),
+    (Member::Stringers, 0.012),
+    (Member::DeckStrips, 0.035),
+    (Member::CrossDeck, 0.030),
+    (Member::Coamings, 0.030),
+    (Member::Bulkheads, 0.10),
+    (Member::Floors, 0.007),
+    (Member::Webs, 0.006),
+];
+
+impl Member {
+    /// The element set's name in the deck.
+    pub fn set_name(self) -> &'static str {
+        match self {
+            Member::BottomShell => "BOTTOM",
+            Member::BilgeAndSide => "SIDE",
+            Member::SheerStrake => "SHEER",
+            Member::EndPlates => "ENDS",
+            Member::InnerBottom => "INNERBOTTOM",
+            Member::Girders => "GIRDERS",
+            Member::InnerSide => "INNERSIDE",
+            Member::Stringers => "STRINGERS",
+            Member::DeckStrips => "DECKSTRIPS",
+            Member::CrossDeck => "CROSSDECK",
+            Member::Coamings => "COAMINGS",
+            Member::Bulkheads => "BULKHEADS",
+            Member::Floors => "FLOORS",
+            Member::Webs => "WEBS",
+        }
+    }
+
+    /// The equivalent thickness in m.
+    pub fn thickness(self) -> f64 {
+        THICKNESSES
+            .iter()
+            .find(|(m, _)| *m == self)
+            .map(|(_, t)| *t)
+            .expect("every member has a thickness")
+    }
+
+    /// The thickness in m whose steel the member weighs: the equivalent thickness, except for
+    /// the bulkheads and the closing plates, whose [`THICKNESSES`] entry is the bending-
+    /// equivalent thickness of a stiffened bulkhead (vertical stiffeners with I ≈ 8·10⁻⁵ m⁴
+    /// per m of width: (12 I)^(1/3) = 0.10 m) and which weigh 20 mm of steel (15 mm plate and
+    /// its stiffeners). Their material's density is scaled by the ratio; their in-plane
+    /// stiffness is then 5 times a real bulkhead's (a diaphragm either way).
+    pub fn mass_thickness(self) -> f64 {
+        match self {
+            Member::Bulkheads | Member::EndPlates => 0.02,
+            other => other.thickness(),
+        }
+    }
+
+    /// Whether the member lies in the plane of a station (bulkheads, floors, webs).
+    pub fn is_transverse(self) -> bool {
+        matches!(
+            self,
+            Member::EndPlates | Member::Bulkheads | Member::Floors | Member::Webs
+        )
+    }
+
+    /// Whether the member is part of the outer shell (the set `OUTER` the panels map onto).
+    pub fn is_outer(self) -> bool {
+        matches!(
+            self,
+            Member::BottomShell | Member::BilgeAndSide | Member::SheerStrake | Member::EndPlates
+        )
+    }
+}
+
+/// How fine the structural mesh is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ShellDensity {
+    /// Stations about 4 m apart: for the regeneration test.
+    Coarse,
+    /// Stations about 1.6 m apart (~20 000 shells): the bundled model.
+    Full,
+}
+
+impl ShellDensity {
+    /// The name on the command line: "coarse" or "full".
+    pub fn name(self) -> &'static str {
+        match self {
+            ShellDensity::Coarse => "coarse",
+            ShellDensity::Full => "full",
+        }
+    }
+
+    /// The largest station spacing in m.
+    pub fn station_spacing(self) -> f64 {
+        match self {
+            ShellDensity::Coarse => 4.0,
+            ShellDensity::Full => 1.6,
+        }
+    }
+}
+
+/// Where an item's mass is placed, within its length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Region {
+    /// Every node of the structure (hull steel not in the plates, other weights).
+    All,
+    /// Every node up to a height in m above the keel (peaks, deep tanks, engine room tanks).
+    Below(f64),
+    /// The inner-bottom nodes inboard of the inner sides (cargo, main engine).
+    InnerBottom,
+    /// The double-bottom nodes (levels 0 to the inner bottom): double-bottom tanks.
+    DoubleBottom,
+    /// The double-side nodes (inner side to shell) from the inner bottom up to the torsion box:
+    /// wing tanks.
+    Wing,
+    /// The double-side nodes from the keel up to level 4 (3.55 m): hopper and lower wing tanks.
+    LowerWing,
+    /// The deck nodes (deckhouse) and the coaming tops (hatch covers).
+    Deck,
+}
+
+/// The region of each mass item of [`super::loading`], by its name.
+pub fn region(item: &MassItem) -> Result<Region, GenerateError> {
+    Ok(match item.name {
+        "hull steel, aft body" | "hull steel, midbody" | "hull steel, fore body" => Region::All,
+        "other weights" => Region::All,
+        "main engine and machinery" => Region::InnerBottom,
+        "deckhouse" | "hatch covers and outfit" => Region::Deck,
+        name if name.starts_with("cargo") => Region::InnerBottom,
+        "ballast water, fore peak" | "ballast water, aft peak" => Region::Below(12.0),
+        "ballast water, aft deep tank" | "ballast water, forward deep tank" => Region::Below(8.0),
+        "ballast water, forward double bottom" | "ballast water, double bottom" => {
+            Region::DoubleBottom
+        }
+        "heavy fuel oil" => Region::DoubleBottom,
+        "marine diesel oil" | "fresh water" => Region::Below(12.0),
+        "ballast water, midship lower wing tanks" => Region::LowerWing,
+        "ballast water, aft wing and hopper tanks"
+        | "ballast water, forward wing and hopper tanks" => Region::Wing,
+        other => {
+            return Err(GenerateError::ShellMass(format!(
+                "no region for \"{other}\""
+            )));
+        }
+    })
+}
+
+/// The node ids of the named points: main engine (inner bottom, centreline, x ≈ 22 m), stern
+/// bearing (sternpost plate at the AP, 3.55 m above the keel), bridge (deck, centreline,
+/// x ≈ 20 m), bow (deck at the FP) and midship deck (deck edge, x ≈ 85.5 m).
+pub const POINT_NAMES: [&str; 5] = [
+    "main_engine",
+    "stern_bearing",
+    "bridge",
+    "bow",
+    "midship_deck",
+];
+
+/// A generated deck and what is in it.
+#[derive(Clone, Debug)]
+pub struct ShellDeck {
+    /// The deck's text.
+    pub text: String,
+    pub nodes: usize,
+    pub shells: usize,
+    /// Shells per member.
+    pub members: BTreeMap<Member, usize>,
+    /// Steel mass of the shells in kg.
+    pub steel_mass: f64,
+    /// Sum of the `*MASS` elements in kg.
+    pub point_mass: f64,
+    /// Mass properties of the whole (shells as their nodal lumped mass, point masses).
+    pub mass_properties: MassProperties,
+    /// (name, node id) of the named points.
+    pub points: Vec<(String, u64)>,
+    /// The draught T in m (z = ζ − T).
+    pub draught: f64,
+}
+
+/// The station positions in m from the AP: every bulkhead and the perpendiculars, intervals
+/// split equally so that no spacing exceeds `spacing`.
+pub fn stations(spacing: f64) -> Vec<f64> {
+    let mut breaks = vec![0.0];
+    breaks.extend(BULKHEADS);
+    breaks.push(LENGTH);
+    let mut xs = vec![0.0];
+    for w in breaks.windows(2) {
+        let n = ((w[1] - w[0]) / spacing - 1e-9).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            xs.push(if k == n {
+                w[1]
+            } else {
+                w[0] + (w[1] - w[0]) * k as f64 / n as f64
+            });
+        }
+    }
+    xs
+}
+
+/// Builder state: nodes, elements by member, nodal tributary steel mass.
+struct Builder {
+    nodes: Vec<[f64; 3]>,
+    elements: Vec<(Member, [usize; 4])>,
+    steel: Vec<f64>,
+}
+
+impl Builder {
+    fn node(&mut self, p: [f64; 3]) -> usize {
+        self.nodes.push(p);
+        self.steel.push(0.0);
+        self.nodes.len() - 1
+    }
+
+    /// Adds a quad, ordered so that its normal has a positive component along `towards`.
+    fn quad(&mut self, member: Member, q: [usize; 4], towards: [f64; 3]) {
+        let p = q.map(|n| self.nodes[n]);
+        let d1 = sub(p[2], p[0]);
+        let d2 = sub(p[3], p[1]);
+        let n = cross(d1, d2);
+        let area = 0.5 * norm(n);
+        let q = if dot(n, towards) < 0.0 {
+            [q[0], q[3], q[2], q[1]]
+        } else {
+            q
+        };
+        let mass = area * member.mass_thickness() * STEEL_DENSITY;
+        for &k in &q {
+            self.steel[k] += 0.25 * mass;
+        }
+        self.elements.push((member, q));
+    }
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// The section grid node (y, ζ) of column i (−8…8) at level j and station x.
+fn grid_point(x: f64, i: i32, j: usize) -> (f64, f64) {
+    let zeta = LEVELS[j];
+    let half = hull::section(x).half_breadth_at(zeta).max(MIN_HALF_BREADTH);
+    let s = COLUMNS[i.unsigned_abs() as usize];
+    (f64::from(i.signum()) * s * half, zeta)
+}
+
+/// Where each station's deck is: full width (engine room, fore body, cross-deck strip) or the
+/// strips outboard of the hatch (holds).
+fn in_holds(x: f64) -> bool {
+    x > HOLDS_AFT + 1e-9 && x < HOLDS_FORWARD - 1e-9
+}
+
+/// Generates the shell deck of a loading condition.
+pub fn deck(condition: Condition, density: ShellDensity) -> Result<ShellDeck, GenerateError> {
+    let t = draught(condition)?;
+    let xs = stations(density.station_spacing());
+    let mut b = Builder {
+        nodes: Vec::new(),
+        elements: Vec::new(),
+        steel: Vec::new(),
+    };
+    // grid[k][i + 8][j]: node of station k, column i, level j; coaming[k][side]: coaming top.
+    let mut grid = Vec::with_capacity(xs.len());
+    let mut coaming = Vec::with_capacity(xs.len());
+    for &x in &xs {
+        let mut columns = Vec::with_capacity(17);
+        for i in -8..=8 {
+            let levels: Vec<usize> = (0..LEVELS.len())
+                .map(|j| {
+                    let (y, zeta) = grid_point(x, i, j);
+                    b.node([x, y, zeta - t])
+                })
+                .collect();
+            columns.push(levels);
+        }
+        grid.push(columns);
+        let tops = if (HOLDS_AFT - 1e-9..=HOLDS_FORWARD + 1e-9).contains(&x) {
+            let (y, _) = grid_point(x, INNER_SIDE as i32, DECK);
+            Some([
+                b.node([x, y, DEPTH + COAMING_HEIGHT - t]),
+                b.node([x, -y, DEPTH + COAMING_HEIGHT - t]),
+            ])
+        } else {
+            None
+        };
+        coaming.push(tops);
+    }
+    let g = |k: usize, i: i32, j: usize| grid[k][(i + 8) as usize][j];
+    let up = [0.0, 0.0, 1.0];
+    let port = [0.0, 1.0, 0.0];
+    let fwd = [1.0, 0.0, 0.0];
+    let is = INNER_SIDE as i32;
+    for k in 0..xs.len() - 1 {
+        let xm = 0.5 * (xs[k] + xs[k + 1]);
+        // Longitudinal members between stations k and k + 1.
+        let long = |b: &mut Builder, m: Member, a: (i32, usize), c: (i32, usize), d: [f64; 3]| {
+            b.quad(
+                m,
+                [
+                    g(k, a.0, a.1),
+                    g(k, c.0, c.1),
+                    g(k + 1, c.0, c.1),
+                    g(k + 1, a.0, a.1),
+                ],
+                d,
+            );
+        };
+        for i in -8..8 {
+            long(
+                &mut b,
+                Member::BottomShell,
+                (i, 0),
+                (i + 1, 0),
+                [0.0, 0.0, -1.0],
+            );
+            long(
+                &mut b,
+                Member::InnerBottom,
+                (i, INNER_BOTTOM),
+                (i + 1, INNER_BOTTOM),
+                up,
+            );
+        }
+        for side in [-1, 1] {
+            let out = [0.0, f64::from(side), -0.2];
+            for j in 0..DECK {
+                let m = if j >= 10 {
+                    Member::SheerStrake
+                } else {
+                    Member::BilgeAndSide
+                };
+                long(&mut b, m, (8 * side, j), (8 * side, j + 1), out);
+            }
+            for j in INNER_BOTTOM..DECK {
+                long(
+                    &mut b,
+                    Member::InnerSide,
+                    (is * side, j),
+                    (is * side, j + 1),
+                    port,
+                );
+            }
+            for &s in &STRINGERS {
+                for i in is..8 {
+                    long(
+                        &mut b,
+                        Member::Stringers,
+                        (i * side, s),
+                        ((i + 1) * side, s),
+                        up,
+                    );
+                }
+            }
+        }
+        for &c in &GIRDERS {
+            let sides: &[i32] = if c == 0 { &[1] } else { &[-1, 1] };
+            for &side in sides {
+                for j in 0..INNER_BOTTOM {
+                    let col = c as i32 * side;
+                    long(&mut b, Member::Girders, (col, j), (col, j + 1), port);
+                }
+            }
+        }
+        // Upper deck: strips in the holds, full width elsewhere and over the cross-deck strips
+        // (the interval forward of each hold bulkhead).
+        let cross_deck = BULKHEADS
+            .iter()
+            .any(|&x| x > HOLDS_AFT + 1e-9 && x < HOLDS_FORWARD - 1e-9 && (xs[k] - x).abs() < 1e-9);
+        let open = in_holds(xm) && !cross_deck;
+        for i in -8..8 {
+            let outboard = i >= is || i < -is;
+            if outboard {
+                long(&mut b, Member::DeckStrips, (i, DECK), (i + 1, DECK), up);
+            } else if !open {
+                let m = if in_holds(xm) {
+                    Member::CrossDeck
+                } else {
+                    Member::DeckStrips
+                };
+                long(&mut b, m, (i, DECK), (i + 1, DECK), up);
+            }
+        }
+        if let (Some(a), Some(c)) = (coaming[k], coaming[k + 1]) {
+            for (n, side) in [(0usize, 1), (1, -1)] {
+                let foot = |kk: usize| g(kk, is * side, DECK);
+                b.quad(Member::Coamings, [foot(k), a[n], c[n], foot(k + 1)], port);
+            }
+        }
+    }
+    // Transverse members in the plane of each station.
+    for (k, &x) in xs.iter().enumerate() {
+        let bulkhead =
+            k == 0 || k == xs.len() - 1 || BULKHEADS.iter().any(|&b| (b - x).abs() < 1e-9);
+        let member = if k == 0 || k == xs.len() - 1 {
+            Member::EndPlates
+        } else {
+            Member::Bulkheads
+        };
+        let cell = |b: &mut Builder, m: Member, i: i32, j: usize| {
+            b.quad(
+                m,
+                [
+                    g(k, i, j),
+                    g(k, i + 1, j),
+                    g(k, i + 1, j + 1),
+                    g(k, i, j + 1),
+                ],
+                fwd,
+            );
+        };
+        for i in -8..8 {
+            for j in 0..DECK {
+                let wing = i >= is || i < -is;
+                if bulkhead {
+                    cell(&mut b, member, i, j);
+                } else if j < INNER_BOTTOM {
+                    cell(&mut b, Member::Floors, i, j);
+                } else if wing && j < STRINGERS[2] {
+                    cell(&mut b, Member::Webs, i, j);
+                }
+            }
+        }
+    }
+    // Only the nodes of some shell are written (the grid's nodes inside the holds belong to
+    // the bulkheads' stations only), numbered 1… in grid order.
+    let mut ids = vec![0u64; b.nodes.len()];
+    let mut longitudinal = vec![false; b.nodes.len()];
+    for (m, q) in &b.elements {
+        for &n in q {
+            ids[n] = 1;
+            longitudinal[n] |= !m.is_transverse();
+        }
+    }
+    let mut next = 0;
+    for id in &mut ids {
+        if *id == 1 {
+            next += 1;
+            *id = next;
+        }
+    }
+    place_masses(condition, &xs, &grid, &coaming, &b, &ids, &longitudinal)
+        .map(|(masses, points)| finish(condition, density, &b, &ids, masses, points, t))
+}
+
+/// The `*MASS` elements of each mass item: (item name, mass per node, nodes).
+type MassSets = Vec<(String, f64, Vec<usize>)>;
+
+fn place_masses(
+    condition: Condition,
+    xs: &[f64],
+    grid: &[Vec<Vec<usize>>],
+    coaming: &[Option<[usize; 2]>],
+    b: &Builder,
+    ids: &[u64],
+    longitudinal: &[bool],
+) -> Result<(MassSets, Vec<(String, u64)>), GenerateError> {
+    let is = INNER_SIDE;
+    let mut sets = Vec::new();
+    for item in condition.items() {
+        let region = region(&item)?;
+        let last = xs.len() - 1;
+        let mut nodes = Vec::new();
+        for (k, &x) in xs.iter().enumerate() {
+            // Half-open ranges [aft, forward), the FP station in the last item reaching it.
+            let inside = x >= item.aft - 1e-9
+                && (x < item.forward - 1e-9 || (k == last && item.forward >= LENGTH));
+            if !inside {
+                continue;
+            }
+            for (c, column) in grid[k].iter().enumerate() {
+                let i = c.abs_diff(8);
+                for (j, &n) in column.iter().enumerate() {
+                    let take = match region {
+                        Region::All => true,
+                        Region::Below(h) => LEVELS[j] <= h + 1e-9,
+                        Region::InnerBottom => j == INNER_BOTTOM && i <= is,
+                        Region::DoubleBottom => j <= INNER_BOTTOM,
+                        Region::Wing => i >= is && (INNER_BOTTOM..=STRINGERS[2]).contains(&j),
+                        Region::LowerWing => i >= is && j <= 4,
+                        Region::Deck => j == DECK && (i >= is || !in_holds(x)),
+                    };
+                    // Masses sit on the nodes of longitudinal members only: on a bulkhead's or
+                    // floor's own nodes they would make drum modes of the plates.
+                    if take && longitudinal[n] {
+                        nodes.push(n);
+                    }
+                }
+            }
+            if region == Region::All || region == Region::Deck {
+                if let Some(tops) = coaming[k] {
+                    nodes.extend(tops.into_iter().filter(|&n| longitudinal[n]));
+                }
+            }
+        }
+        if nodes.is_empty() {
+            return Err(GenerateError::ShellMass(format!(
+                "\"{}\" ({:.0}–{:.0} m) has no nodes",
+                item.name, item.aft, item.forward
+            )));
+        }
+        let mut mass = item.mass;
+        if item.name.starts_with("hull steel") {
+            let steel: f64 = xs_range_steel(xs, grid, coaming, b, item.aft, item.forward);
+            mass -= steel;
+            if mass < 0.0 {
+                return Err(GenerateError::ShellMass(format!(
+                    "the shells' steel between {:.0} and {:.0} m ({:.0} t) exceeds \"{}\" ({:.0} t)",
+                    item.aft,
+                    item.forward,
+                    steel / 1000.0,
+                    item.name,
+                    item.mass / 1000.0
+                )));
+            }
+        }
+        sets.push((item.name.to_string(), mass / nodes.len() as f64, nodes));
+    }
+    // Named points: the nearest station to a position, then the grid node.
+    let nearest = |x: f64| {
+        xs.iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+            .map(|(k, _)| k)
+            .expect("stations")
+    };
+    let id = |n: usize| ids[n];
+    let mid_k = nearest(0.5 * LENGTH);
+    let nodes = [
+        grid[nearest(22.0)][8][INNER_BOTTOM],
+        grid[0][8][4],
+        grid[nearest(20.0)][8][DECK],
+        grid[xs.len() - 1][8][DECK],
+        grid[mid_k][16][DECK],
+    ];
+    let points: Vec<(String, u64)> = POINT_NAMES
+        .iter()
+        .zip(nodes)
+        .map(|(name, n)| (name.to_string(), id(n)))
+        .collect();
+    if let Some((name, _)) = points.iter().find(|(_, id)| *id == 0) {
+        return Err(GenerateError::ShellMass(format!(
+            "the point \"{name}\" is on no shell"
+        )));
+    }
+    Ok((sets, points))
+}
+
+fn finish(
+    condition: Condition,
+    density: ShellDensity,
+    b: &Builder,
+    ids: &[u64],
+    masses: MassSets,
+    points: Vec<(String, u64)>,
+    t: f64,
+) -> ShellDeck {
+    // Nodal masses: the shells' lumped steel plus the point masses.
+    let mut nodal = b.steel.clone();
+    let mut point_mass = 0.0;
+    for (_, m, nodes) in &masses {
+        for &n in nodes {
+            nodal[n] += m;
+            point_mass += m;
+        }
+    }
+    let mass_properties = lumped_mass_properties(&b.nodes, &nodal);
+    let written = ids.iter().filter(|&&id| id > 0).count();
+    let steel_mass: f64 = b.steel.iter().sum();
+    let mut members = BTreeMap::new();
+    for (m, _) in &b.elements {
+        *members.entry(*m).or_insert(0) += 1;
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "** wetmodes: the 171 m container ship of Ergin & Ugurlu, {} condition, as a shell FE \
+         model\n** (wetmodes example container-ship-deck --condition {} --density {}).\n** \
+         {} nodes, {} S4 shells (steel {:.1} t), {:.1} t of *MASS elements; total {:.1} t.\n** \
+         x forward from the AP, y to port, z up from the waterline (draught {:.4} m). SI units.",
+        condition.name(),
+        condition.name(),
+        density.name(),
+        written,
+        b.elements.len(),
+        steel_mass / 1000.0,
+        point_mass / 1000.0,
+        (steel_mass + point_mass) / 1000.0,
+        t
+    );
+    let _ = writeln!(s, "*NODE, NSET=NALL");
+    for (p, &n) in b.nodes.iter().zip(ids) {
+        if n > 0 {
+            let _ = writeln!(s, "{n}, {:.6}, {:.6}, {:.6}", p[0], p[1], p[2]);
+        }
+    }
+    let mut id = 0u64;
+    let mut outer = Vec::new();
+    for (member, _) in THICKNESSES {
+        let elements: Vec<&[usize; 4]> = b
+            .elements
+            .iter()
+            .filter(|(m, _)| *m == member)
+            .map(|(_, q)| q)
+            .collect();
+        if elements.is_empty() {
+            continue;
+        }
+        let _ = writeln!(s, "*ELEMENT, TYPE=S4, ELSET={}", member.set_name());
+        let first = id + 1;
+        for q in elements {
+            id += 1;
+            let _ = writeln!(
+                s,
+                "{id}, {}, {}, {}, {}",
+                ids[q[0]], ids[q[1]], ids[q[2]], ids[q[3]]
+            );
+        }
+        if member.is_outer() {
+            outer.push((first, id));
+        }
+    }
+    let shells = id;
+    let _ = writeln!(s, "*ELSET, ELSET=OUTER");
+    for (first, last) in &outer {
+        let _ = writeln!(s, "{}", member_range(*first, *last));
+    }
+    for (k, (name, m, nodes)) in masses.iter().enumerate() {
+        let set = format!("MASS{}", k + 1);
+        let _ = writeln!(
+            s,
+            "** {name}: {:.3} t on {} nodes",
+            m * nodes.len() as f64 / 1000.0,
+            nodes.len()
+        );
+        let _ = writeln!(s, "*ELEMENT, TYPE=MASS, ELSET={set}");
+        for &n in nodes {
+            id += 1;
+            let _ = writeln!(s, "{id}, {}", ids[n]);
+        }
+        let _ = writeln!(s, "*MASS, ELSET={set}\n{m:.6e}");
+    }
+    let _ = writeln!(
+        s,
+        "*MATERIAL, NAME=STEEL\n*ELASTIC\n{YOUNGS_MODULUS:.4e}, {POISSON_RATIO}\n*DENSITY\n{STEEL_DENSITY}"
+    );
+    for (member, thickness) in THICKNESSES {
+        let material = if member.mass_thickness() == thickness {
+            "STEEL".to_string()
+        } else {
+            let name = format!("STEEL{}", member.set_name());
+            let density = STEEL_DENSITY * member.mass_thickness() / thickness;
+            let _ = writeln!(
+                s,
+                "*MATERIAL, NAME={name}\n*ELASTIC\n{YOUNGS_MODULUS:.4e}, {POISSON_RATIO}\n*DENSITY\n{density}"
+            );
+            name
+        };
+        let _ = writeln!(
+            s,
+            "*SHELL SECTION, ELSET={}, MATERIAL={material}\n{thickness}",
+            member.set_name()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "*STEP\n*FREQUENCY\n{MODES}\n*NODE FILE, OUTPUT=2D\nU\n*END STEP"
+    );
+    ShellDeck {
+        text: s,
+        nodes: written,
+        shells: shells as usize,
+        members,
+        steel_mass,
+        point_mass,
+        mass_properties,
+        points,
+        draught: t,
+    }
+}
+
+/// The number of modes the deck asks for (6 rigid-body modes and the lowest flexible ones,
+/// enough to find the 12 lowest global modes among local ones).
+pub const MODES: usize = 30;
+
+/// `first, last, 1` as an `*ELSET, GENERATE`-free list line: ccx and the importer read the
+/// range as its members.
+fn member_range(first: u64, last: u64) -> String {
+    (first..=last)
+        .map(|e| e.to_string())
+        .collect::<Vec<_>>()
+        .chunks(16)
+        .map(|c| c.join(", "))
+        .collect::<Vec<_>>()
+        .join(",\n")
+}
+
+/// The shells' steel at the stations in [aft, forward) (the FP station in a range reaching it).
+fn xs_range_steel(
+    xs: &[f64],
+    grid: &[Vec<Vec<usize>>],
+    coaming: &[Option<[usize; 2]>],
+    b: &Builder,
+    aft: f64,
+    forward: f64,
+) -> f64 {
+    let last = xs.len() - 1;
+    xs.iter()
+        .enumerate()
+        .filter(|&(k, &x)| {
+            x >= aft - 1e-9 && (x < forward - 1e-9 || (k == last && forward >= LENGTH))
+        })
+        .map(|(k, _)| {
+            let tops: f64 = coaming[k].map_or(0.0, |t| t.iter().map(|&n| b.steel[n]).sum());
+            grid[k].iter().flatten().map(|&n| b.steel[n]).sum::<f64>() + tops
+        })
+        .sum()
+}
+
+/// Mass, centre of gravity and inertia tensor about it of point masses.
+pub fn lumped_mass_properties(positions: &[[f64; 3]], masses: &[f64]) -> MassProperties {
+    let mass: f64 = masses.iter().sum();
+    let mut g = [0.0; 3];
+    for (p, m) in positions.iter().zip(masses) {
+        for k in 0..3 {
+            g[k] += m * p[k] / mass;
+        }
+    }
+    let mut inertia = [[0.0; 3]; 3];
+    for (p, m) in positions.iter().zip(masses) {
+        let r = sub(*p, g);
+        let r2 = dot(r, r);
+        for a in 0..3 {
+            for c in 0..3 {
+                let delta = if a == c { r2 } else { 0.0 };
+                inertia[a][c] += m * (delta - r[a] * r[c]);
+            }
+        }
+    }
+    MassProperties {
+        mass,
+        centre_of_gravity: g,
+        inertia,
+    }
+}
+
+/// A panel mesh as a CalculiX/Abaqus deck of S4 shells (S3 where a panel is a triangle,
+/// n4 == n3), element set `PANELS`: what `wetmodes import --panels` reads.
+pub fn panels_inp(mesh: &crate::model::Mesh, title: &str) -> String {
+    let mut s = format!("** {title}\n*NODE\n");
+    for (n, p) in mesh.nodes.iter().enumerate() {
+        let _ = writeln!(s, "{}, {:.9}, {:.9}, {:.9}", n + 1, p[0], p[1], p[2]);
+    }
+    let (quads, triangles): (Vec<_>, Vec<_>) = mesh
+        .panels
+        .iter()
+        .enumerate()
+        .partition(|(_, p)| p[2] != p[3]);
+    let _ = writeln!(s, "*ELEMENT, TYPE=S4, ELSET=PANELS");
+    for (e, p) in quads {
+        let _ = writeln!(
+            s,
+            "{}, {}, {}, {}, {}",
+            e + 1,
+            p[0] + 1,
+            p[1] + 1,
+            p[2] + 1,
+            p[3] + 1
+        );
+    }
+    if !triangles.is_empty() {
+        let _ = writeln!(s, "*ELEMENT, TYPE=S3, ELSET=PANELS");
+        for (e, p) in triangles {
+            let _ = writeln!(s, "{}, {}, {}, {}", e + 1, p[0] + 1, p[1] + 1, p[2] + 1);
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deck_carries_the_conditions_weight_and_is_deterministic() {
+        for condition in Condition::ALL {
+            let deck = deck(condition, ShellDensity::Coarse).unwrap();
+            // The shells' steel and the point masses add up to Table 2's displacement (sums of
+            // ~10⁴ terms: round-off ~1e-12 relative).
+            let total = deck.steel_mass + deck.point_mass;
+            assert!((total / condition.total_mass() - 1.0).abs() < 1e-10);
+            assert!((deck.mass_properties.mass / total - 1.0).abs() < 1e-10);
+            assert_eq!(
+                deck.text,
+                super::deck(condition, ShellDensity::Coarse).unwrap().text
+            );
+        }
+    }
+
+    #[test]
+    fn full_deck_is_about_twenty_thousand_shells_with_every_member() {
+        let deck = deck(Condition::FullLoad, ShellDensity::Full).unwrap();
+        assert!((19_000..21_000).contains(&deck.shells), "{}", deck.shells);
+        assert_eq!(deck.members.len(), THICKNESSES.len());
+        assert_eq!(deck.points.len(), POINT_NAMES.len());
+    }
+
+    #[test]
+    fn stations_hit_every_bulkhead() {
+        let xs = stations(1.6);
+        for b in BULKHEADS {
+            assert!(xs.contains(&b));
+        }
+        assert!(xs.windows(2).all(|w| w[1] - w[0] <= 1.6 + 1e-12));
+    }
+}
