@@ -248,7 +248,11 @@ pub enum Region {
     Wing,
     /// The double-side nodes from the keel up to level 4 (3.55 m): hopper and lower wing tanks.
     LowerWing,
-    /// The deck nodes (deckhouse) and the coaming tops (hatch covers).
+    /// The deck nodes outboard of the inner sides (deckhouse, hatch covers): on the deck
+    /// strips and the side structure below them. Not the full-width deck between them (the
+    /// 28 m span of the engine room deck has no pillars in the model: the deckhouse's mass
+    /// there made a deck drum mode at 0.9 Hz) nor the coaming tops (the hatch covers' mass on
+    /// their free edge made a coaming sway mode at 2.6 Hz).
     Deck,
 }
 
@@ -622,18 +626,13 @@ fn place_masses(
                         Region::DoubleBottom => j <= INNER_BOTTOM,
                         Region::Wing => i >= is && (INNER_BOTTOM..=STRINGERS[2]).contains(&j),
                         Region::LowerWing => i >= is && j <= 4,
-                        Region::Deck => j == DECK && (i >= is || !in_holds(x)),
+                        Region::Deck => j == DECK && i >= is,
                     };
                     // Masses sit on the nodes of longitudinal members only: on a bulkhead's or
                     // floor's own nodes they would make drum modes of the plates.
                     if take && longitudinal[n] {
                         nodes.push(n);
                     }
-                }
-            }
-            if region == Region::All || region == Region::Deck {
-                if let Some(tops) = coaming[k] {
-                    nodes.extend(tops.into_iter().filter(|&n| longitudinal[n]));
                 }
             }
         }

@@ -323,3 +323,91 @@ pub fn model(
     .map_err(GenerateError::Model)?;
     Ok((model, report))
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashMap;
+
+    use super::*;
+    use crate::import::{FeMode, Location};
+
+    /// A box-section "ship" of nodes (stations x = 0…10, a ring of 8 nodes each) with one mode
+    /// per displacement field.
+    fn shares(field: impl Fn([f64; 3]) -> [f64; 3]) -> Character {
+        let at = Location {
+            file: "test".into(),
+            line: 1,
+        };
+        let mut fe = FeMesh::new("test");
+        let mut displacement = HashMap::new();
+        let ring = [
+            (-2.0, -1.0),
+            (0.0, -1.0),
+            (2.0, -1.0),
+            (2.0, 0.5),
+            (2.0, 2.0),
+            (0.0, 2.0),
+            (-2.0, 2.0),
+            (-2.0, 0.5),
+        ];
+        let mut id = 0;
+        for k in 0..=10 {
+            for &(y, z) in &ring {
+                id += 1;
+                let p = [f64::from(k), y, z];
+                fe.add_node(id, p, &at).unwrap();
+                displacement.insert(id, field(p));
+            }
+        }
+        let modes = FeModes {
+            source: "test".into(),
+            modes: vec![FeMode {
+                number: 7,
+                frequency_hz: 1.0,
+                generalized_mass: 1.0,
+                displacement,
+                rotation: None,
+                at,
+            }],
+            other_steps: 0,
+        };
+        characters(&fe, &modes)[0]
+    }
+
+    #[test]
+    fn plane_section_motions_are_told_apart() {
+        use std::f64::consts::PI;
+        // Twist about an axis 1 m below the ring's centroid (z_c = 0.5): a twist about the
+        // centroid plus a sway, both plane-section motion; no distortion, no axial motion.
+        let c = shares(|[x, y, z]| {
+            let th = (PI * x / 10.0).cos();
+            [0.0, -(z + 0.5) * th, y * th]
+        });
+        assert!(
+            c.distortion < 1e-24 && c.axial == 0.0 && c.vertical < 1e-24,
+            "{c:?}"
+        );
+        assert!(c.twist > 0.5 && c.lateral > 0.0);
+        // 2-node vertical bending: heave cos(πx/10)… has one sign change; 3-node two.
+        let c = shares(|[x, _, _]| [0.0, 0.0, (PI * x / 10.0).cos()]);
+        assert!(
+            (c.vertical - 1.0).abs() < 1e-12 && c.vertical_nodes == 1,
+            "{c:?}"
+        );
+        assert_eq!(c.kind(), Kind::Vertical);
+        let c = shares(|[x, _, _]| [0.0, 0.0, (2.0 * PI * x / 10.0).cos()]);
+        assert_eq!(c.vertical_nodes, 2);
+        // Breathing of the section (sides in and out, opposite on the two sides): all
+        // distortion, a local mode.
+        let c = shares(|[_, y, _]| [0.0, y, 0.0]);
+        assert!((c.distortion - 1.0).abs() < 1e-12, "{c:?}");
+        assert_eq!(c.kind(), Kind::Local);
+        // Out-of-plane motion of the stations (a bulkhead's drum mode): axial.
+        let c = shares(|_| [1.0, 0.0, 0.0]);
+        assert!((c.axial - 1.0).abs() < 1e-12 && c.kind() == Kind::Local);
+        // Sway: lateral.
+        let c = shares(|[x, _, _]| [0.0, (PI * x / 10.0).cos(), 0.0]);
+        assert_eq!(c.kind(), Kind::HorizontalAndTorsion);
+        assert!((c.lateral - 1.0).abs() < 1e-12);
+    }
+}
