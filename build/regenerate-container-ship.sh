@@ -4,13 +4,13 @@
 # *FREQUENCY on it and imports the modes onto the paper-size panel mesh (`wetmodes import
 # --panels --keep-rigid --point ...`). Needs ccx (CalculiX 2.20). Work files go to
 # target/container-ship-fe/ (or $WORK), never into the source tree.
-# DENSITY=coarse|full (default full) picks the structural mesh; OMP_NUM_THREADS (default 2)
+# DENSITY=coarse|full (default coarse; see docs/container-ship.md on the full mesh) picks the structural mesh; OMP_NUM_THREADS (default 2)
 # the threads of ccx.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 command -v ccx >/dev/null || { echo "regenerate-container-ship.sh: needs ccx (apt-get install calculix-ccx)" >&2; exit 1; }
-density=${DENSITY:-full}
+density=${DENSITY:-coarse}
 work=${WORK:-target/container-ship-fe}
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
 cargo build --release --bin wetmodes
