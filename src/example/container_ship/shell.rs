@@ -30,8 +30,10 @@
 //! Masses: the shells' steel, plus per lightweight and deadweight item of [`super::loading`] an
 //! equal `*MASS` at every node of its region ([`Region`]) within its length. The hull steel
 //! items carry the steel that the equivalent plates do not (brackets, welds, outfit steel):
-//! their mass less the shells' steel in their length. Cargo sits on the inner-bottom nodes of
-//! the holds, as in the paper.
+//! their mass less the shells' steel in their length. Cargo sits on the hold's boundary (the
+//! inner bottom and the inner sides up to the deck, [`Region::Hold`]); the paper put it on the
+//! inner bottom only, which here gave the full-load 1st torsion 24 % above the paper's and
+//! above the 2-node vertical mode (a tuned choice: see docs/container-ship.md).
 //!
 //! Coordinates as the condition's panel mesh: x forward from the AP, y to port, z = ζ − T up
 //! from the waterline of the condition's even-keel draught T. SI units (m, kg, s, N, Pa).
@@ -241,6 +243,10 @@ pub enum Region {
     Below(f64),
     /// The inner-bottom nodes inboard of the inner sides (cargo, main engine).
     InnerBottom,
+    /// The hold's boundary: the inner bottom inboard of the inner sides and the inner sides up
+    /// to the deck (cargo: container stacks bear on the tank top and are guided by the cell
+    /// guides on the inner sides, so their roll inertia is that of the full hold).
+    Hold,
     /// The double-bottom nodes (levels 0 to the inner bottom): double-bottom tanks.
     DoubleBottom,
     /// The double-side nodes (inner side to shell) from the inner bottom up to the torsion box:
@@ -263,7 +269,7 @@ pub fn region(item: &MassItem) -> Result<Region, GenerateError> {
         "other weights" => Region::All,
         "main engine and machinery" => Region::InnerBottom,
         "deckhouse" | "hatch covers and outfit" => Region::Deck,
-        name if name.starts_with("cargo") => Region::InnerBottom,
+        name if name.starts_with("cargo") => Region::Hold,
         "ballast water, fore peak" | "ballast water, aft peak" => Region::Below(12.0),
         "ballast water, aft deep tank" | "ballast water, forward deep tank" => Region::Below(8.0),
         "ballast water, forward double bottom" | "ballast water, double bottom" => {
@@ -623,6 +629,9 @@ fn place_masses(
                         Region::All => true,
                         Region::Below(h) => LEVELS[j] <= h + 1e-9,
                         Region::InnerBottom => j == INNER_BOTTOM && i <= is,
+                        Region::Hold => {
+                            (j == INNER_BOTTOM && i <= is) || (i == is && j > INNER_BOTTOM)
+                        }
                         Region::DoubleBottom => j <= INNER_BOTTOM,
                         Region::Wing => i >= is && (INNER_BOTTOM..=STRINGERS[2]).contains(&j),
                         Region::LowerWing => i >= is && j <= 4,
