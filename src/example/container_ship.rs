@@ -10,6 +10,8 @@
 //! - [`paper`]: the paper's Tables 3 and 4 and the comparison with them.
 //! - [`rigid_body`]: the mass properties from the beam's mass, for the rigid-body modes.
 //! - [`points`]: the named points of the FMU's ports (engine, stern tube, bridge, bow, midship).
+//! - [`shell`]: the 3-D shell FE model of the structure as a CalculiX deck.
+//! - [`shell_modes`]: the shell model's CalculiX modes as a model (characters, mapping).
 //!
 //! The full-load condition floats at the design draught of 10 m (where the hull's displacement
 //! equals its weight, 31 593 t); the ballast condition (20 783.5 t) floats at the even-keel
@@ -24,6 +26,8 @@ pub mod mesh;
 pub mod paper;
 pub mod points;
 pub mod rigid_body;
+pub mod shell;
+pub mod shell_modes;
 
 pub use loading::Condition;
 
@@ -94,6 +98,9 @@ pub enum GenerateError {
     TooFewModes { found: usize },
     #[error("container ship: {0}")]
     Model(ModelError),
+    /// The shell model's masses could not be placed.
+    #[error("container ship shell model: {0}")]
+    ShellMass(String),
     /// A mode of the paper's tables without a counterpart in the model.
     #[error("the model has no mode {order} of the {family:?} family (for the paper's {label})")]
     NoMatchingMode {
