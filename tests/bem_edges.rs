@@ -17,7 +17,7 @@
 //!   cube   roll   1.22 / 0.98               1293.1          1294.3          1293.7 kg·m²
 //!
 //! The grading divides the errors by 2.4–3.3 at equal user panels (at 1.3–1.9 times the
-//! unknowns); it does not raise the order (see /work/notes/issue-14.md).
+//! unknowns); it does not raise the order (build/bench/edges.rs has the study).
 mod common;
 
 use common::*;

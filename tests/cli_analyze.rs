@@ -1,8 +1,11 @@
 //! `wetmodes analyze` end to end: the table, the JSON report, and errors on stderr.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
+use wetmodes::bem;
 use wetmodes::example::bodies;
 
 fn wetmodes() -> Command {
@@ -96,4 +99,46 @@ fn a_bad_model_exits_non_zero_with_the_message_on_stderr() {
     assert!(stderr.contains(path.to_str().unwrap()), "{stderr}");
     assert!(output.stdout.is_empty());
     std::fs::remove_file(path).ok();
+}
+
+/// The added mass of `analyze --json`, row by row.
+fn json_added_mass(stdout: &[u8]) -> Vec<f64> {
+    let report: serde_json::Value = serde_json::from_slice(stdout).unwrap();
+    report["added_mass"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|row| row.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
+        .collect()
+}
+
+/// `--no-edge-grading` solves on the model's panels (the library's result with
+/// `edge_grading: None`), and the default grades the cube's edges (the library's default).
+#[test]
+fn no_edge_grading_solves_on_the_models_panels() {
+    let mesh = bodies::box_barge(2.0, 2.0, 2.0, [4, 4, 4], false);
+    let shape = bodies::translation_shape(&mesh, [1.0, 0.0, 0.0]);
+    let model = common::model(mesh, None, vec![shape]);
+    let path = std::env::temp_dir().join(format!("wetmodes-cli-{}-cube.json", std::process::id()));
+    std::fs::write(&path, model.to_json()).unwrap();
+    let graded = json_added_mass(&analyze_ok(&path, &["--json"]))[0];
+    let plain = json_added_mass(&analyze_ok(&path, &["--json", "--no-edge-grading"]))[0];
+    let library = |edge_grading| {
+        let options = bem::Options {
+            edge_grading,
+            ..bem::Options::default()
+        };
+        bem::generalized_added_mass(&model, &options).unwrap().matrix[(0, 0)]
+    };
+    let _ = std::fs::remove_file(&path);
+    // The CLI and the library run the same computation: equal but for the JSON's printing,
+    // which keeps every digit (serde_json writes the shortest round-trip form).
+    assert_eq!(plain, library(None));
+    assert_eq!(graded, library(bem::Options::default().edge_grading));
+    // At 96 panels the grading moves the cube's surge added mass by several per cent
+    // (tests/bem_edges.rs: −0.95 % against −0.37 % at 6 144 panels); 1e-3 is far below that.
+    assert!(
+        (graded - plain).abs() > 1e-3 * plain.abs(),
+        "graded {graded}, plain {plain}"
+    );
 }

@@ -1,4 +1,5 @@
-//! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T] [--vtk DIR] [--wamit PREFIX]`:
+//! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T] [--vtk DIR] [--wamit PREFIX]
+//! [--no-edge-grading]`:
 //! added mass, wet frequencies and wet modes of a model file, as a table or one JSON object, and
 //! optionally as VTK and WAMIT-style files.
 
@@ -31,11 +32,21 @@ fn holds_null(value: &serde_json::Value) -> bool {
     }
 }
 
-/// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model.
-pub fn run(path: &Path, as_json: bool, solver: Solver, outputs: &Outputs) -> anyhow::Result<()> {
+/// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model;
+/// `edge_grading` false solves on the model's panels as they are.
+pub fn run(
+    path: &Path,
+    as_json: bool,
+    solver: Solver,
+    edge_grading: bool,
+    outputs: &Outputs,
+) -> anyhow::Result<()> {
     let start = Instant::now();
     let model = Model::from_file(path)?;
-    let options = super::progress::bem_options(solver);
+    let mut options = super::progress::bem_options(solver);
+    if !edge_grading {
+        options.edge_grading = None;
+    }
     let added = bem::generalized_added_mass(&model, &options)
         .with_context(|| path.display().to_string())?;
     let wet = wet::analyze_model(&model, &added.matrix)

@@ -47,6 +47,10 @@ enum Command {
         /// Also write the added mass in WAMIT's layout as PREFIX.1 and the mode names as PREFIX.modes.
         #[arg(long, value_name = "PREFIX")]
         wamit: Option<PathBuf>,
+        /// Solve on the model's panels as they are, without grading them toward sharp edges and
+        /// the waterline (docs/method.md); grading is on by default.
+        #[arg(long)]
+        no_edge_grading: bool,
     },
     /// Generate a bundled example model.
     Example {
@@ -112,10 +116,12 @@ pub fn main() -> ExitCode {
             tolerance,
             vtk,
             wamit,
+            no_edge_grading,
         } => analyze::run(
             &model,
             json,
             solver.with_tolerance(tolerance),
+            !no_edge_grading,
             &analyze::Outputs { vtk, wamit },
         ),
         Command::Example { example } => example::run(example),
