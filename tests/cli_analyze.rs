@@ -128,7 +128,9 @@ fn no_edge_grading_solves_on_the_models_panels() {
             edge_grading,
             ..bem::Options::default()
         };
-        bem::generalized_added_mass(&model, &options).unwrap().matrix[(0, 0)]
+        bem::generalized_added_mass(&model, &options)
+            .unwrap()
+            .matrix[(0, 0)]
     };
     let _ = std::fs::remove_file(&path);
     // The CLI and the library run the same computation: equal but for the JSON's printing,
