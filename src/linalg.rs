@@ -2,10 +2,13 @@
 //! of a beam's degrees of freedom): the symmetric-definite generalized eigenproblem, once, for
 //! the wet analysis and the container ship's beam.
 
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
+use faer::linalg::evd::{ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch};
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Mat, MatMut, MatRef, Par, Side};
+use faer::{Mat, MatMut, MatRef, Par};
 use nalgebra::DMatrix;
 
 /// The solutions of K x = λ M x, M symmetric positive definite, K symmetric.
@@ -33,22 +36,48 @@ pub(crate) fn symmetric_definite_eigen(
     m: DMatrix<f64>,
 ) -> Option<GeneralizedEigen> {
     let n = m.nrows();
-    let llt = view(&m).llt(Side::Lower).ok()?;
-    let l = llt.L();
+    // Every step runs sequentially (Par::Seq), not on faer's global parallelism: with the
+    // number of threads the blocking changes, and with it the round-off, so the beam's mode
+    // shapes (the bundled models' bytes, the FMUs' guids) would depend on the machine's cores.
+    let scratch = StackReq::any_of(&[
+        cholesky_in_place_scratch::<f64>(n, Par::Seq, Default::default()),
+        self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, Par::Seq, Default::default()),
+    ]);
+    let mut buffer = MemBuffer::new(scratch);
+    let stack = MemStack::new(&mut buffer);
+    // L in the lower triangle (the triangular solves read only that triangle).
+    let mut l = view(&m).to_owned();
+    cholesky_in_place(
+        l.as_mut(),
+        Default::default(),
+        Par::Seq,
+        stack,
+        Default::default(),
+    )
+    .ok()?;
+    let l = l.as_ref();
     let mut l_inv_k = view(k).to_owned();
     solve_lower_triangular_in_place(l, l_inv_k.as_mut(), Par::Seq);
     // L⁻¹ (L⁻¹ K)ᵀ = L⁻¹ K L⁻ᵀ for symmetric K.
     let mut s = l_inv_k.transpose().to_owned();
     solve_lower_triangular_in_place(l, s.as_mut(), Par::Seq);
     let s = Mat::from_fn(n, n, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
-    // Eigenvalues in nondecreasing order (faer's guarantee).
-    let eigen = s.self_adjoint_eigen(Side::Lower).ok()?;
+    // Eigenvalues in nondecreasing order (faer's guarantee), from the lower triangle.
+    let mut values = faer::Col::<f64>::zeros(n);
     let mut vectors = DMatrix::zeros(n, n);
     let mut x = MatMut::from_column_major_slice_mut(vectors.as_mut_slice(), n, n);
-    x.copy_from(eigen.U());
+    self_adjoint_evd(
+        s.as_ref(),
+        values.as_diagonal_mut(),
+        Some(x.as_mut()),
+        Par::Seq,
+        stack,
+        Default::default(),
+    )
+    .ok()?;
     solve_upper_triangular_in_place(l.transpose(), x, Par::Seq);
     Some(GeneralizedEigen {
-        values: eigen.S().column_vector().iter().copied().collect(),
+        values: values.iter().copied().collect(),
         vectors,
     })
 }

@@ -272,6 +272,27 @@ fn generation_is_valid_and_deterministic() {
     }
 }
 
+/// The bundled models' bytes do not depend on the cores of the machine: the beam's eigensolver
+/// runs sequentially, whatever rayon pool the generator is called in (before, faer's global
+/// parallelism took the pool's threads and the round-off of the mode shapes changed with them,
+/// and with it every FMU guid).
+#[test]
+fn generation_does_not_depend_on_the_number_of_threads() {
+    let in_pool = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                container_ship::generate_floating(Condition::Ballast, MeshDensity::Coarse)
+                    .unwrap()
+                    .to_json()
+            })
+    };
+    let one = in_pool(1);
+    assert!(one == in_pool(2) && one == in_pool(3));
+}
+
 /// The paper-size meshes: panel counts within 5 % of the paper's, port/starboard symmetric with
 /// exactly negated y and shared centreline nodes, no duplicate nodes, waterline exactly z = 0,
 /// nothing above it, and every panel's normal (n2 − n1) × (n4 − n1) pointing away from the
