@@ -70,28 +70,14 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     ))
     .expect(io);
 
-    w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))
-        .expect(io);
     // The FMI 2.0 units and the second, the unit of time.
-    for (name, [kg, m, s]) in UNITS.into_iter().chain([("s", [0, 0, 1])]) {
-        w.write_event(Event::Start(
-            BytesStart::new("Unit").with_attributes([("name", name)]),
-        ))
-        .expect(io);
-        let exponents: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s)]
+    super::write_unit_definitions(
+        &mut w,
+        UNITS
             .into_iter()
-            .filter(|(_, e)| *e != 0)
-            .map(|(k, e)| (k, e.to_string()))
-            .collect();
-        w.write_event(Event::Empty(
-            BytesStart::new("BaseUnit")
-                .with_attributes(exponents.iter().map(|(k, e)| (*k, e.as_str()))),
-        ))
-        .expect(io);
-        w.write_event(Event::End(BytesEnd::new("Unit"))).expect(io);
-    }
-    w.write_event(Event::End(BytesEnd::new("UnitDefinitions")))
-        .expect(io);
+            .chain([("s", [0, 0, 1])])
+            .map(|(name, e)| (name, e, 0)),
+    );
 
     w.write_event(Event::Start(BytesStart::new("LogCategories")))
         .expect(io);

@@ -148,8 +148,6 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     ))
     .expect(io);
 
-    w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))
-        .expect(io);
     // The modal units always (as before points existed), the point units where they are used.
     let used: std::collections::HashSet<&str> = layout.variables().map(|v| v.unit()).collect();
     let units = UNITS.iter().map(|&(name, e)| (name, e, 0)).chain(
@@ -159,25 +157,7 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
             .filter(|((name, _), _)| used.contains(name))
             .map(|(&(name, e), rad)| (name, e, rad)),
     );
-    for (name, [kg, m, s], rad) in units {
-        w.write_event(Event::Start(
-            BytesStart::new("Unit").with_attributes([("name", name)]),
-        ))
-        .expect(io);
-        let exponents: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
-            .into_iter()
-            .filter(|(_, e)| *e != 0)
-            .map(|(k, e)| (k, e.to_string()))
-            .collect();
-        w.write_event(Event::Empty(
-            BytesStart::new("BaseUnit")
-                .with_attributes(exponents.iter().map(|(k, e)| (*k, e.as_str()))),
-        ))
-        .expect(io);
-        w.write_event(Event::End(BytesEnd::new("Unit"))).expect(io);
-    }
-    w.write_event(Event::End(BytesEnd::new("UnitDefinitions")))
-        .expect(io);
+    write_unit_definitions(&mut w, units);
 
     w.write_event(Event::Start(BytesStart::new("LogCategories")))
         .expect(io);
@@ -299,6 +279,37 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     let mut xml = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     xml.push('\n');
     xml
+}
+
+/// Writes `<UnitDefinitions>`: one `<Unit>` per (name, exponents of kg, m and s, exponent of
+/// rad), with a `<BaseUnit>` of the non-zero exponents. The element is the same in the FMI 2.0
+/// and FMI 3.0 modelDescription.xml and in the OSP-IS description.
+pub(crate) fn write_unit_definitions<'a>(
+    w: &mut Writer<Vec<u8>>,
+    units: impl IntoIterator<Item = (&'a str, [i32; 3], i32)>,
+) {
+    let io = "writing XML into memory cannot fail";
+    w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))
+        .expect(io);
+    for (name, [kg, m, s], rad) in units {
+        w.write_event(Event::Start(
+            BytesStart::new("Unit").with_attributes([("name", name)]),
+        ))
+        .expect(io);
+        let exponents: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect();
+        w.write_event(Event::Empty(
+            BytesStart::new("BaseUnit")
+                .with_attributes(exponents.iter().map(|(k, e)| (*k, e.as_str()))),
+        ))
+        .expect(io);
+        w.write_event(Event::End(BytesEnd::new("Unit"))).expect(io);
+    }
+    w.write_event(Event::End(BytesEnd::new("UnitDefinitions")))
+        .expect(io);
 }
 
 /// The FMU library `wetmodes fmu` takes by default: the distribution build of

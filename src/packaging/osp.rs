@@ -170,27 +170,7 @@ pub fn model_description(model: &Model) -> String {
                 .map(|(&(name, e), rad)| (name, e, rad)),
         )
         .filter(|(name, ..)| used.contains(name));
-    w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))
-        .expect(io);
-    for (name, [kg, m, s], rad) in units {
-        w.write_event(Event::Start(
-            BytesStart::new("Unit").with_attributes([("name", name)]),
-        ))
-        .expect(io);
-        let exponents: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
-            .into_iter()
-            .filter(|(_, e)| *e != 0)
-            .map(|(k, e)| (k, e.to_string()))
-            .collect();
-        w.write_event(Event::Empty(
-            BytesStart::new("BaseUnit")
-                .with_attributes(exponents.iter().map(|(k, e)| (*k, e.as_str()))),
-        ))
-        .expect(io);
-        w.write_event(Event::End(BytesEnd::new("Unit"))).expect(io);
-    }
-    w.write_event(Event::End(BytesEnd::new("UnitDefinitions")))
-        .expect(io);
+    super::write_unit_definitions(&mut w, units);
 
     w.write_event(Event::Start(BytesStart::new("VariableGroups")))
         .expect(io);
