@@ -10,6 +10,7 @@ use wetmodes::bem;
 use wetmodes::example::container_ship::shell::{self, ShellDensity};
 use wetmodes::example::container_ship::{self, Condition, MeshDensity, paper, shell_modes};
 use wetmodes::import;
+use wetmodes::model::Model;
 use wetmodes::wet;
 
 use super::example::{MeshArg, generated};
@@ -22,26 +23,39 @@ pub fn run(mesh: MeshArg, flexible_only: bool) -> anyhow::Result<()> {
     let density = MeshDensity::from(mesh);
     for condition in Condition::ALL {
         let model = generated(condition, density, flexible_only)?;
-        let options = bem::Options {
-            progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
-            ..bem::Options::default()
-        };
-        let added_mass = bem::generalized_added_mass(&model, &options)
-            .with_context(|| format!("{}: BEM", model.name))?;
-        let analysis = wet::analyze_model(&model, &added_mass.matrix)
-            .with_context(|| format!("{}: wet analysis", model.name))?;
-        let rows = paper::compare(condition, &model, &analysis)?;
-        let title = format!(
-            "{} condition ({} panels, paper {}; draught {:.3} m)",
-            condition.name(),
-            model.mesh.panels.len(),
-            paper::panel_count(condition),
-            container_ship::draught(condition)?
-        );
-        println!("{}", paper::format_table(&title, &rows));
-        if !flexible_only {
-            println!("{}", paper::format_rigid_body(&model, &analysis));
-        }
+        print_comparison(condition, &model, "", !flexible_only)?;
+    }
+    Ok(())
+}
+
+/// The BEM and the wet analysis of `model` (the ship in `condition`), printed beside the
+/// paper's table; `dry_modes` names their origin in the title (empty for the beam), and
+/// `rigid_body` adds the rigid-body wet modes below it.
+fn print_comparison(
+    condition: Condition,
+    model: &Model,
+    dry_modes: &str,
+    rigid_body: bool,
+) -> anyhow::Result<()> {
+    let options = bem::Options {
+        progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
+        ..bem::Options::default()
+    };
+    let added_mass = bem::generalized_added_mass(model, &options)
+        .with_context(|| format!("{}: BEM", model.name))?;
+    let analysis = wet::analyze_model(model, &added_mass.matrix)
+        .with_context(|| format!("{}: wet analysis", model.name))?;
+    let rows = paper::compare(condition, model, &analysis)?;
+    let title = format!(
+        "{} condition{dry_modes} ({} panels, paper {}; draught {:.3} m)",
+        condition.name(),
+        model.mesh.panels.len(),
+        paper::panel_count(condition),
+        container_ship::draught(condition)?
+    );
+    println!("{}", paper::format_table(&title, &rows));
+    if rigid_body {
+        println!("{}", paper::format_rigid_body(model, &analysis));
     }
     Ok(())
 }
@@ -101,24 +115,7 @@ pub fn run_shell(
                 }
             );
         }
-        let options = bem::Options {
-            progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
-            ..bem::Options::default()
-        };
-        let added_mass = bem::generalized_added_mass(&model, &options)
-            .with_context(|| format!("{}: BEM", model.name))?;
-        let analysis = wet::analyze_model(&model, &added_mass.matrix)
-            .with_context(|| format!("{}: wet analysis", model.name))?;
-        let rows = paper::compare(condition, &model, &analysis)?;
-        let title = format!(
-            "{} condition, shell FE dry modes ({} panels, paper {}; draught {:.3} m)",
-            condition.name(),
-            model.mesh.panels.len(),
-            paper::panel_count(condition),
-            container_ship::draught(condition)?
-        );
-        println!("{}", paper::format_table(&title, &rows));
-        println!("{}", paper::format_rigid_body(&model, &analysis));
+        print_comparison(condition, &model, ", shell FE dry modes", true)?;
     }
     Ok(())
 }
