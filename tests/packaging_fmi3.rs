@@ -4,11 +4,12 @@
 //! under binaries/x86_64-linux/ and the model's bytes.
 
 use std::io::Read;
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
 use wetmodes::fmi::resources::guid;
-use wetmodes::model::Model;
 use wetmodes::packaging::fmi3::{model_description, write_fmu};
 
 #[test]
@@ -17,28 +18,8 @@ fn checked_in_fmi3_model_descriptions_are_up_to_date() {
     let dir = std::env::temp_dir().join(format!("wetmodes-md3-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for condition in ["full-load", "ballast"] {
-        let id = format!("container_ship_{}", condition.replace('-', "_"));
-        let json = dir.join(format!("{id}.json"));
         // The same generator invocation as build/package-example.sh.
-        let status = Command::new(env!("CARGO_BIN_EXE_wetmodes"))
-            .args([
-                "example",
-                "container-ship",
-                "--condition",
-                condition,
-                "--mesh",
-                "paper",
-                "-o",
-            ])
-            .arg(&json)
-            .status()
-            .unwrap();
-        assert!(
-            status.success(),
-            "wetmodes example container-ship --condition {condition}"
-        );
-        let bytes = std::fs::read(&json).unwrap();
-        let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), &id).unwrap();
+        let (id, json, bytes, model) = common::bundled_ship(&dir, condition);
         let generated = model_description(&model, &bytes, &id);
         let file = root
             .join("modelDescription")

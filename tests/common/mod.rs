@@ -1,4 +1,4 @@
-//! Shared helpers of the BEM tests: models from the analytic bodies.
+//! Shared helpers of the tests: models from the analytic bodies, the bundled ship as packaged.
 #![allow(dead_code)]
 
 use wetmodes::bem::{self, AddedMass, Options, Solver};
@@ -83,4 +83,35 @@ pub fn assert_box_free_terms(model: &Model, a: &AddedMass) {
         let c = a.free_terms[node].expect("every node is collocated in unbounded fluid");
         assert!((c - expected).abs() < 2e-6, "node {node} at {p:?}: c = {c}");
     }
+}
+
+/// The bundled container ship in `condition` ("full-load" or "ballast") as
+/// build/package-example.sh generates it (`wetmodes example container-ship --mesh paper`),
+/// written into `dir`: its model identifier, file, bytes and model.
+pub fn bundled_ship(
+    dir: &std::path::Path,
+    condition: &str,
+) -> (String, std::path::PathBuf, Vec<u8>, Model) {
+    let id = format!("container_ship_{}", condition.replace('-', "_"));
+    let json = dir.join(format!("{id}.json"));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+        .args([
+            "example",
+            "container-ship",
+            "--condition",
+            condition,
+            "--mesh",
+            "paper",
+            "-o",
+        ])
+        .arg(&json)
+        .status()
+        .unwrap();
+    assert!(
+        status.success(),
+        "wetmodes example container-ship --condition {condition}"
+    );
+    let bytes = std::fs::read(&json).unwrap();
+    let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), &id).unwrap();
+    (id, json, bytes, model)
 }
