@@ -1,10 +1,13 @@
 //! The C boundary both versions' exported functions stand on: the instance guard (a NULL
 //! pointer answers Error, a panic is caught and answers Fatal, never unwinding into the
-//! importer) and the checked views of C arrays and strings. The only shared file with `unsafe`.
+//! importer), the checked views of C arrays and strings, and the C side of the functions both
+//! versions share the arguments of (set-debug-logging and the six FMU-state functions, over
+//! [`super::core::Core`]). The only shared file with `unsafe`.
 
 use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use super::core::{Core, Logger, Snapshot};
 use super::log::Status;
 
 /// An instance behind an fmi2Component / fmi3Instance pointer, as the guard needs it.
@@ -96,4 +99,207 @@ pub unsafe fn text<'a>(ptr: *const c_char, what: &str) -> Result<&'a str, String
     unsafe { CStr::from_ptr(ptr) }
         .to_str()
         .map_err(|_| format!("{what} is not UTF-8"))
+}
+
+/// Set-debug-logging of both versions: `categories` points to n C strings, switched by the rule
+/// of [`super::log::Switches::switch`].
+///
+/// # Safety
+/// A non-NULL `categories` points to n pointers, each NULL or to a NUL-terminated string.
+pub unsafe fn set_debug_logging<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Status {
+    // SAFETY: see the contract.
+    let Some(pointers) = (unsafe { slice(categories, n) }) else {
+        return core.null_argument(call, "categories");
+    };
+    let mut names = Vec::with_capacity(pointers.len());
+    for &p in pointers {
+        // SAFETY: see the contract.
+        match unsafe { text(p, "a category") } {
+            Ok(name) => names.push(name.to_string()),
+            Err(e) => return core.error(&format!("{call}: {e}")),
+        }
+    }
+    match core.logger.set_debug_logging(on, &names) {
+        Ok(()) => Status::Ok,
+        Err(e) => core.error(&format!("{call}: {e}")),
+    }
+}
+
+/// Puts `snapshot` where `state` points: a new FMU state if `*state` is NULL, else over the
+/// live state of this instance it names (FMI 2.0 §2.1.8, FMI 3.0 §2.3.6).
+///
+/// # Safety
+/// `state` is non-NULL and valid for reads and writes.
+unsafe fn hand_out<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    state: *mut *mut c_void,
+    snapshot: Snapshot,
+) -> Status {
+    // SAFETY: see the contract.
+    let held = unsafe { *state };
+    if held.is_null() {
+        // SAFETY: see the contract.
+        unsafe { *state = core.keep_state(snapshot) as *mut c_void };
+    } else {
+        match core.state(call, held as usize) {
+            Ok(kept) => *kept = snapshot,
+            Err(status) => return status,
+        }
+    }
+    Status::Ok
+}
+
+/// The live FMU state `state` of this instance, copied.
+fn kept<L: Logger>(core: &mut Core<L>, call: &str, state: *mut c_void) -> Result<Snapshot, Status> {
+    if state.is_null() {
+        return Err(core.null_argument(call, core.version().state_type));
+    }
+    core.state(call, state as usize).map(|kept| kept.clone())
+}
+
+/// Get-FMU-state of both versions.
+///
+/// # Safety
+/// `state` is NULL or valid for reads and writes.
+pub unsafe fn get_state<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    state: *mut *mut c_void,
+) -> Status {
+    if state.is_null() {
+        return core.null_argument(call, core.version().state_type);
+    }
+    match core.snapshot(call) {
+        // SAFETY: state is non-NULL; see the contract.
+        Ok(snapshot) => unsafe { hand_out(core, call, state, snapshot) },
+        Err(status) => status,
+    }
+}
+
+/// Set-FMU-state of both versions (`state` is checked against the live states).
+pub fn set_state<L: Logger>(core: &mut Core<L>, call: &str, state: *mut c_void) -> Status {
+    match kept(core, call, state) {
+        Ok(snapshot) => core.restore(call, &snapshot),
+        Err(status) => status,
+    }
+}
+
+/// Free-FMU-state of both versions: `*state` NULL is nothing to free; else it must be a live
+/// state of this instance, and is set to NULL.
+///
+/// # Safety
+/// `state` is NULL or valid for reads and writes.
+pub unsafe fn free_state<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    state: *mut *mut c_void,
+) -> Status {
+    let type_name = core.version().state_type;
+    if state.is_null() {
+        return core.null_argument(call, type_name);
+    }
+    // SAFETY: see the contract.
+    let held = unsafe { *state };
+    if held.is_null() {
+        return Status::Ok;
+    }
+    if !core.free_state(held as usize) {
+        return core.error(&format!(
+            "{call}: the {type_name} {:#x} is not a live state of this instance (freed \
+             already, or from another instance)",
+            held as usize
+        ));
+    }
+    // SAFETY: see the contract.
+    unsafe { *state = std::ptr::null_mut() };
+    Status::Ok
+}
+
+/// Serialized-FMU-state-size of both versions.
+///
+/// # Safety
+/// `size` is NULL or writable.
+pub unsafe fn serialized_size<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Status {
+    if size.is_null() {
+        return core.null_argument(call, "size");
+    }
+    match kept(core, call, state) {
+        Ok(snapshot) => {
+            // SAFETY: size is non-NULL; see the contract.
+            unsafe { *size = core.serialize(&snapshot).len() };
+            Status::Ok
+        }
+        Err(status) => status,
+    }
+}
+
+/// Serialize-FMU-state of both versions: the state's bytes into the `size` bytes at `bytes`.
+///
+/// # Safety
+/// A non-NULL `bytes` points to `size` writable bytes.
+pub unsafe fn serialize<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Status {
+    let snapshot = match kept(core, call, state) {
+        Ok(s) => s,
+        Err(status) => return status,
+    };
+    let serialized = core.serialize(&snapshot);
+    if serialized.len() > size {
+        let version = core.version();
+        return core.error(&format!(
+            "{call}: size {size} given, the state takes {} bytes ({}Serialized{}Size)",
+            serialized.len(),
+            version.prefix,
+            version.state_type
+        ));
+    }
+    // SAFETY: see the contract (serialized.len() <= size).
+    let Some(out) = (unsafe { slice_mut(bytes, serialized.len()) }) else {
+        return core.null_argument(call, "serializedState");
+    };
+    out.copy_from_slice(&serialized);
+    Status::Ok
+}
+
+/// Deserialize-FMU-state of both versions: the `size` bytes at `bytes` as a state where `state`
+/// points (see [`hand_out`]).
+///
+/// # Safety
+/// A non-NULL `bytes` points to `size` bytes; `state` is NULL or valid for reads and writes.
+pub unsafe fn deserialize<L: Logger>(
+    core: &mut Core<L>,
+    call: &str,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Status {
+    if state.is_null() {
+        return core.null_argument(call, core.version().state_type);
+    }
+    // SAFETY: see the contract.
+    let Some(input) = (unsafe { slice(bytes, size) }) else {
+        return core.null_argument(call, "serializedState");
+    };
+    match core.deserialize(call, input) {
+        // SAFETY: state is non-NULL; see the contract.
+        Ok(snapshot) => unsafe { hand_out(core, call, state, snapshot) },
+        Err(status) => status,
+    }
 }

@@ -2,8 +2,10 @@
 //! share, below their version-specific C types and exported functions: the bundled model and its
 //! guid ([`resources`]), the scalar variables ([`variables`]; FMI 3.0's arrays are made of
 //! them), the process cache of the added mass ([`structure`]), the log categories and status
-//! codes ([`log`]), the FMU-state address map ([`states`]) and the checked C boundary
-//! (`boundary`: the instance guard, C arrays and strings).
+//! codes ([`log`]), the FMU-state address map ([`states`]), the instance core both versions'
+//! instances are adapters over (`core`: the state machine, the simulator, the FMU states) and
+//! the checked C boundary (`boundary`: the instance guard, C arrays and strings, the FMU-state
+//! functions).
 //!
 //! The shared library is generic: at instantiation it reads `resources/model.json`, validates it,
 //! and checks the importer's guid (FMI 3.0: instantiationToken) against the one computed from the
@@ -14,6 +16,8 @@
 // The C boundary: the only file here that may hold `unsafe` (the crate denies it elsewhere).
 #[allow(unsafe_code)]
 pub(crate) mod boundary;
+#[forbid(unsafe_code)]
+pub(crate) mod core;
 #[forbid(unsafe_code)]
 pub mod log;
 #[forbid(unsafe_code)]

@@ -23,7 +23,7 @@ use super::types::{
 
 /// fmi2Component: a pointer to a boxed [`Instance`].
 pub type Component = *mut c_void;
-/// fmi2FMUstate: a pointer to a boxed [`Snapshot`].
+/// fmi2FMUstate: the address of a [`crate::fmi::core::Snapshot`] its instance keeps.
 pub type FmuState = *mut c_void;
 
 /// Runs `work` on the instance behind `c` ([`boundary::with_instance`]).
@@ -43,11 +43,11 @@ impl Guarded for Instance {
     type Status = Status;
 
     fn set_fatal(&mut self) {
-        Instance::set_fatal(self);
+        self.core.set_fatal();
     }
 
     fn log_fatal(&self, text: &str) {
-        self.logger.log(Status::Fatal, Category::Error, text);
+        self.core.logger.log(Status::Fatal, Category::Error, text);
     }
 }
 
@@ -142,6 +142,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         );
         let instance = Instance::new(logger, bundled);
         instance
+            .core
             .logger
             .log(Status::Ok, Category::Progress, &message);
         Box::into_raw(Box::new(instance)) as Component
@@ -170,26 +171,13 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const *const c_char,
 ) -> Status {
+    const CALL: &str = "fmi2SetDebugLogging";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, "fmi2SetDebugLogging", |instance| {
-            let Some(pointers) = slice(categories, n_categories) else {
-                return null_argument(instance, "fmi2SetDebugLogging", "categories");
-            };
-            let mut names = Vec::with_capacity(pointers.len());
-            for &p in pointers {
-                match text(p, "a category") {
-                    Ok(name) => names.push(name.to_string()),
-                    Err(e) => return instance.error(&format!("fmi2SetDebugLogging: {e}")),
-                }
-            }
-            match instance
-                .logger
-                .set_debug_logging(logging_on != FMI2_FALSE, &names)
-            {
-                Ok(()) => Status::Ok,
-                Err(e) => instance.error(&format!("fmi2SetDebugLogging: {e}")),
-            }
+        with_instance(c, CALL, |instance| {
+            let on = logging_on != FMI2_FALSE;
+            boundary::set_debug_logging(&mut instance.core, CALL, on, n_categories, categories)
+                .into()
         })
     }
 }
@@ -221,7 +209,9 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Status {
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(c, "fmi2EnterInitializationMode", |i| {
-            i.enter_initialization_mode()
+            i.core
+                .enter_initialization_mode("fmi2EnterInitializationMode")
+                .into()
         })
     }
 }
@@ -233,7 +223,9 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(c, "fmi2ExitInitializationMode", |i| {
-            i.exit_initialization_mode()
+            i.core
+                .exit_initialization_mode("fmi2ExitInitializationMode")
+                .into()
         })
     }
 }
@@ -243,7 +235,11 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
     // SAFETY: forwarded contract.
-    unsafe { with_instance(c, "fmi2Terminate", Instance::terminate) }
+    unsafe {
+        with_instance(c, "fmi2Terminate", |i| {
+            i.core.terminate("fmi2Terminate").into()
+        })
+    }
 }
 
 /// # Safety
@@ -251,7 +247,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
     // SAFETY: forwarded contract.
-    unsafe { with_instance(c, "fmi2Reset", Instance::reset) }
+    unsafe { with_instance(c, "fmi2Reset", |i| i.core.reset("fmi2Reset").into()) }
 }
 
 /// # Safety
@@ -412,26 +408,11 @@ pub unsafe extern "C" fn fmi2SetString(
 /// `c` is NULL or a live instance; `state` is NULL or points to NULL or to a state of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> Status {
+    const CALL: &str = "fmi2GetFMUstate";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, "fmi2GetFMUstate", |instance| {
-            if state.is_null() {
-                return null_argument(instance, "fmi2GetFMUstate", "FMUstate");
-            }
-            let snapshot = match instance.snapshot() {
-                Ok(s) => s,
-                Err(status) => return status,
-            };
-            if (*state).is_null() {
-                *state = instance.keep_state(snapshot) as FmuState;
-            } else {
-                // §2.1.8: a non-NULL *FMUstate is a previous state of this FMU, overwritten.
-                match instance.state("fmi2GetFMUstate", *state as usize) {
-                    Ok(kept) => *kept = snapshot,
-                    Err(status) => return status,
-                }
-            }
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::get_state(&mut i.core, CALL, state).into()
         })
     }
 }
@@ -441,17 +422,11 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> 
 /// fmi2DeSerializeFMUstate of this FMU, not yet freed.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Status {
-    // SAFETY: forwarded contracts.
+    const CALL: &str = "fmi2SetFMUstate";
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(c, "fmi2SetFMUstate", |instance| {
-            if state.is_null() {
-                return null_argument(instance, "fmi2SetFMUstate", "FMUstate");
-            }
-            let snapshot = match instance.state("fmi2SetFMUstate", state as usize) {
-                Ok(kept) => kept.clone(),
-                Err(status) => return status,
-            };
-            instance.restore(&snapshot)
+        with_instance(c, CALL, |i| {
+            boundary::set_state(&mut i.core, CALL, state).into()
         })
     }
 }
@@ -460,23 +435,11 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Statu
 /// `c` is NULL or a live instance; `state` is NULL or points to NULL or to a live state.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut FmuState) -> Status {
+    const CALL: &str = "fmi2FreeFMUstate";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, "fmi2FreeFMUstate", |instance| {
-            if state.is_null() {
-                return null_argument(instance, "fmi2FreeFMUstate", "FMUstate");
-            }
-            if !(*state).is_null() {
-                if !instance.free_state(*state as usize) {
-                    return instance.error(&format!(
-                        "fmi2FreeFMUstate: the FMUstate {:#x} is not a live state of this \
-                         instance (freed already, or from another instance)",
-                        *state as usize
-                    ));
-                }
-                *state = std::ptr::null_mut();
-            }
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::free_state(&mut i.core, CALL, state).into()
         })
     }
 }
@@ -489,18 +452,11 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: FmuState,
     size: *mut usize,
 ) -> Status {
+    const CALL: &str = "fmi2SerializedFMUstateSize";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, "fmi2SerializedFMUstateSize", |instance| {
-            if state.is_null() || size.is_null() {
-                return null_argument(instance, "fmi2SerializedFMUstateSize", "FMUstate or size");
-            }
-            let snapshot = match instance.state("fmi2SerializedFMUstateSize", state as usize) {
-                Ok(kept) => kept.clone(),
-                Err(status) => return status,
-            };
-            *size = instance.serialize(&snapshot).len();
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::serialized_size(&mut i.core, CALL, state, size).into()
         })
     }
 }
@@ -514,29 +470,11 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> Status {
+    const CALL: &str = "fmi2SerializeFMUstate";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, "fmi2SerializeFMUstate", |instance| {
-            if state.is_null() {
-                return null_argument(instance, "fmi2SerializeFMUstate", "FMUstate");
-            }
-            let snapshot = match instance.state("fmi2SerializeFMUstate", state as usize) {
-                Ok(kept) => kept.clone(),
-                Err(status) => return status,
-            };
-            let serialized = instance.serialize(&snapshot);
-            if serialized.len() > size {
-                return instance.error(&format!(
-                    "fmi2SerializeFMUstate: size {size} given, the state takes {} bytes \
-                     (fmi2SerializedFMUstateSize)",
-                    serialized.len()
-                ));
-            }
-            let Some(out) = slice_mut(bytes.cast::<u8>(), serialized.len()) else {
-                return null_argument(instance, "fmi2SerializeFMUstate", "serializedState");
-            };
-            out.copy_from_slice(&serialized);
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::serialize(&mut i.core, CALL, state, bytes.cast::<u8>(), size).into()
         })
     }
 }
@@ -550,28 +488,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut FmuState,
 ) -> Status {
+    const CALL: &str = "fmi2DeSerializeFMUstate";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, "fmi2DeSerializeFMUstate", |instance| {
-            if state.is_null() {
-                return null_argument(instance, "fmi2DeSerializeFMUstate", "FMUstate");
-            }
-            let Some(input) = slice(bytes.cast::<u8>(), size) else {
-                return null_argument(instance, "fmi2DeSerializeFMUstate", "serializedState");
-            };
-            let snapshot = match instance.deserialize(input) {
-                Ok(s) => s,
-                Err(status) => return status,
-            };
-            if (*state).is_null() {
-                *state = instance.keep_state(snapshot) as FmuState;
-            } else {
-                match instance.state("fmi2DeSerializeFMUstate", *state as usize) {
-                    Ok(kept) => *kept = snapshot,
-                    Err(status) => return status,
-                }
-            }
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::deserialize(&mut i.core, CALL, bytes.cast::<u8>(), size, state).into()
         })
     }
 }
@@ -661,7 +582,13 @@ pub unsafe extern "C" fn fmi2DoStep(
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(c, "fmi2DoStep", |i| {
-            i.do_step(current_communication_point, communication_step_size)
+            i.core
+                .do_step(
+                    "fmi2DoStep",
+                    current_communication_point,
+                    communication_step_size,
+                )
+                .into()
         })
     }
 }
@@ -682,7 +609,7 @@ pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Status {
 
 /// Answers fmi2Discard with a logged reason for a status kind this FMU does not provide.
 fn no_status(instance: &Instance, call: &str, kind: c_int) -> Status {
-    instance.logger.log(
+    instance.core.logger.log(
         Status::Discard,
         Category::Warning,
         &format!(
@@ -724,7 +651,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mu
                 return null_argument(instance, "fmi2GetRealStatus", "value");
             }
             if kind == LAST_SUCCESSFUL_TIME {
-                *value = instance.last_successful_time();
+                *value = instance.core.time();
                 Status::Ok
             } else {
                 no_status(instance, "fmi2GetRealStatus", kind)

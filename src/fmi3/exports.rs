@@ -41,11 +41,11 @@ impl Guarded for Instance {
     type Status = Status;
 
     fn set_fatal(&mut self) {
-        Instance::set_fatal(self);
+        self.core.set_fatal();
     }
 
     fn log_fatal(&self, text: &str) {
-        self.logger.log(Status::Fatal, Category::Error, text);
+        self.core.logger.log(Status::Fatal, Category::Error, text);
     }
 }
 
@@ -71,23 +71,8 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     // SAFETY: forwarded contracts.
     unsafe {
         with_instance(c, CALL, |instance| {
-            let Some(pointers) = slice(categories, n_categories) else {
-                return null_argument(instance, CALL, "categories");
-            };
-            let mut names = Vec::with_capacity(pointers.len());
-            for &p in pointers {
-                match text(p, "a category") {
-                    Ok(name) => names.push(name.to_string()),
-                    Err(e) => return instance.error(&format!("{CALL}: {e}")),
-                }
-            }
-            match instance
-                .logger
-                .set_debug_logging(logging_on != FALSE, &names)
-            {
-                Ok(()) => Status::Ok,
-                Err(e) => instance.error(&format!("{CALL}: {e}")),
-            }
+            let on = logging_on != FALSE;
+            boundary::set_debug_logging(&mut instance.core, CALL, on, n_categories, categories)
         })
     }
 }
@@ -193,6 +178,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             bundled,
         );
         instance
+            .core
             .logger
             .log(Status::Ok, Category::Progress, &message);
         Box::into_raw(Box::new(instance)) as InstanceHandle
@@ -286,7 +272,8 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(c: InstanceHandle) -> Status
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(c, "fmi3ExitInitializationMode", |i| {
-            i.exit_initialization_mode()
+            i.core
+                .exit_initialization_mode("fmi3ExitInitializationMode")
         })
     }
 }
@@ -296,7 +283,7 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(c: InstanceHandle) -> Status
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Terminate(c: InstanceHandle) -> Status {
     // SAFETY: forwarded contract.
-    unsafe { with_instance(c, "fmi3Terminate", Instance::terminate) }
+    unsafe { with_instance(c, "fmi3Terminate", |i| i.core.terminate("fmi3Terminate")) }
 }
 
 /// # Safety
@@ -304,7 +291,7 @@ pub unsafe extern "C" fn fmi3Terminate(c: InstanceHandle) -> Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(c: InstanceHandle) -> Status {
     // SAFETY: forwarded contract.
-    unsafe { with_instance(c, "fmi3Reset", Instance::reset) }
+    unsafe { with_instance(c, "fmi3Reset", |i| i.core.reset("fmi3Reset")) }
 }
 
 /// # Safety
@@ -514,27 +501,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 pub unsafe extern "C" fn fmi3GetFMUState(c: InstanceHandle, state: *mut FmuState) -> Status {
     const CALL: &str = "fmi3GetFMUState";
     // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, CALL, |instance| {
-            if state.is_null() {
-                return null_argument(instance, CALL, "FMUState");
-            }
-            let snapshot = match instance.snapshot() {
-                Ok(s) => s,
-                Err(status) => return status,
-            };
-            if (*state).is_null() {
-                *state = instance.keep_state(snapshot) as FmuState;
-            } else {
-                // A non-NULL *FMUState is a previous state of this FMU, overwritten.
-                match instance.state(CALL, *state as usize) {
-                    Ok(kept) => *kept = snapshot,
-                    Err(status) => return status,
-                }
-            }
-            Status::Ok
-        })
-    }
+    unsafe { with_instance(c, CALL, |i| boundary::get_state(&mut i.core, CALL, state)) }
 }
 
 /// # Safety
@@ -542,19 +509,8 @@ pub unsafe extern "C" fn fmi3GetFMUState(c: InstanceHandle, state: *mut FmuState
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFMUState(c: InstanceHandle, state: FmuState) -> Status {
     const CALL: &str = "fmi3SetFMUState";
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, CALL, |instance| {
-            if state.is_null() {
-                return null_argument(instance, CALL, "FMUState");
-            }
-            let snapshot = match instance.state(CALL, state as usize) {
-                Ok(kept) => kept.clone(),
-                Err(status) => return status,
-            };
-            instance.restore(&snapshot)
-        })
-    }
+    // SAFETY: forwarded contract.
+    unsafe { with_instance(c, CALL, |i| boundary::set_state(&mut i.core, CALL, state)) }
 }
 
 /// # Safety
@@ -563,24 +519,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(c: InstanceHandle, state: FmuState) -> 
 pub unsafe extern "C" fn fmi3FreeFMUState(c: InstanceHandle, state: *mut FmuState) -> Status {
     const CALL: &str = "fmi3FreeFMUState";
     // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, CALL, |instance| {
-            if state.is_null() {
-                return null_argument(instance, CALL, "FMUState");
-            }
-            if !(*state).is_null() {
-                if !instance.free_state(*state as usize) {
-                    return instance.error(&format!(
-                        "{CALL}: the FMUState {:#x} is not a live state of this instance (freed \
-                         already, or from another instance)",
-                        *state as usize
-                    ));
-                }
-                *state = std::ptr::null_mut();
-            }
-            Status::Ok
-        })
-    }
+    unsafe { with_instance(c, CALL, |i| boundary::free_state(&mut i.core, CALL, state)) }
 }
 
 /// # Safety
@@ -594,16 +533,8 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     const CALL: &str = "fmi3SerializedFMUStateSize";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, CALL, |instance| {
-            if state.is_null() || size.is_null() {
-                return null_argument(instance, CALL, "FMUState or size");
-            }
-            let snapshot = match instance.state(CALL, state as usize) {
-                Ok(kept) => kept.clone(),
-                Err(status) => return status,
-            };
-            *size = instance.serialize(&snapshot).len();
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::serialized_size(&mut i.core, CALL, state, size)
         })
     }
 }
@@ -620,27 +551,8 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     const CALL: &str = "fmi3SerializeFMUState";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, CALL, |instance| {
-            if state.is_null() {
-                return null_argument(instance, CALL, "FMUState");
-            }
-            let snapshot = match instance.state(CALL, state as usize) {
-                Ok(kept) => kept.clone(),
-                Err(status) => return status,
-            };
-            let serialized = instance.serialize(&snapshot);
-            if serialized.len() > size {
-                return instance.error(&format!(
-                    "{CALL}: size {size} given, the state takes {} bytes \
-                     (fmi3SerializedFMUStateSize)",
-                    serialized.len()
-                ));
-            }
-            let Some(out) = slice_mut(bytes, serialized.len()) else {
-                return null_argument(instance, CALL, "serializedState");
-            };
-            out.copy_from_slice(&serialized);
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::serialize(&mut i.core, CALL, state, bytes, size)
         })
     }
 }
@@ -657,26 +569,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     const CALL: &str = "fmi3DeserializeFMUState";
     // SAFETY: forwarded contracts.
     unsafe {
-        with_instance(c, CALL, |instance| {
-            if state.is_null() {
-                return null_argument(instance, CALL, "FMUState");
-            }
-            let Some(input) = slice(bytes, size) else {
-                return null_argument(instance, CALL, "serializedState");
-            };
-            let snapshot = match instance.deserialize(input) {
-                Ok(s) => s,
-                Err(status) => return status,
-            };
-            if (*state).is_null() {
-                *state = instance.keep_state(snapshot) as FmuState;
-            } else {
-                match instance.state(CALL, *state as usize) {
-                    Ok(kept) => *kept = snapshot,
-                    Err(status) => return status,
-                }
-            }
-            Status::Ok
+        with_instance(c, CALL, |i| {
+            boundary::deserialize(&mut i.core, CALL, bytes, size, state)
         })
     }
 }
