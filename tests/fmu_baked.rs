@@ -338,9 +338,23 @@ fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
     };
     for version in [2, 3] {
         if version == 2 {
-            wetmodes::packaging::write_fmu(&model_path, &fmu, "hull", &library).unwrap();
+            wetmodes::packaging::write_fmu(
+                wetmodes::packaging::FmiVersion::Fmi2,
+                &model_path,
+                &fmu,
+                "hull",
+                &library,
+            )
+            .unwrap();
         } else {
-            wetmodes::packaging::fmi3::write_fmu(&model_path, &fmu, "hull", &library).unwrap();
+            wetmodes::packaging::write_fmu(
+                wetmodes::packaging::FmiVersion::Fmi3,
+                &model_path,
+                &fmu,
+                "hull",
+                &library,
+            )
+            .unwrap();
         }
         let before = entries(&fmu);
         let baked = bake(&bytes);
@@ -381,7 +395,14 @@ fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
         assert!(again.to_string().contains("already holds"), "{again}");
         std::fs::remove_file(&fmu).unwrap();
     }
-    wetmodes::packaging::write_fmu(&model_path, &fmu, "hull", &library).unwrap();
+    wetmodes::packaging::write_fmu(
+        wetmodes::packaging::FmiVersion::Fmi2,
+        &model_path,
+        &fmu,
+        "hull",
+        &library,
+    )
+    .unwrap();
     let foreign = bake(&model_bytes(1000.0));
     let error = wetmodes::packaging::bake::bake_fmu(&fmu, &foreign).unwrap_err();
     assert!(error.to_string().contains("another model"), "{error}");

@@ -291,8 +291,15 @@ fn the_fmu_holds_the_dll_as_binaries_win64_id_dll_and_only_when_given() {
         names
     };
     let both = dir.join("both.fmu");
-    wetmodes::packaging::write_fmu_for_platforms(&model_file, &both, "hull_1", &so, Some(&dll))
-        .unwrap();
+    wetmodes::packaging::write_fmu_for_platforms(
+        wetmodes::packaging::FmiVersion::Fmi2,
+        &model_file,
+        &both,
+        "hull_1",
+        &so,
+        Some(&dll),
+    )
+    .unwrap();
     let names = entries(&both);
     let find = |name: &str| {
         names
@@ -309,7 +316,14 @@ fn the_fmu_holds_the_dll_as_binaries_win64_id_dll_and_only_when_given() {
         b"linux library"
     );
     let linux_only = dir.join("linux.fmu");
-    wetmodes::packaging::write_fmu(&model_file, &linux_only, "hull_1", &so).unwrap();
+    wetmodes::packaging::write_fmu(
+        wetmodes::packaging::FmiVersion::Fmi2,
+        &model_file,
+        &linux_only,
+        "hull_1",
+        &so,
+    )
+    .unwrap();
     assert!(
         entries(&linux_only)
             .iter()
@@ -318,6 +332,7 @@ fn the_fmu_holds_the_dll_as_binaries_win64_id_dll_and_only_when_given() {
     // A DLL that cannot be read is an error naming it, not an FMU without it.
     let missing = dir.join("missing.dll");
     let error = wetmodes::packaging::write_fmu_for_platforms(
+        wetmodes::packaging::FmiVersion::Fmi2,
         &model_file,
         &dir.join("bad.fmu"),
         "hull_1",

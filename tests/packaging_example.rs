@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use wetmodes::packaging::{model_description, write_fmu};
+use wetmodes::packaging::{FmiVersion, model_description, write_fmu};
 
 #[test]
 fn checked_in_model_descriptions_are_up_to_date() {
@@ -29,7 +29,7 @@ fn checked_in_model_descriptions_are_up_to_date() {
         let library = dir.join("libstand-in.so");
         std::fs::write(&library, b"stand-in for the shared library").unwrap();
         let fmu = dir.join(format!("{id}.fmu"));
-        write_fmu(&json, &fmu, &id, &library).unwrap();
+        write_fmu(FmiVersion::Fmi2, &json, &fmu, &id, &library).unwrap();
         let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
         let mut entry = archive.by_name("resources/model.json").unwrap();
         assert_eq!(entry.compression(), zip::CompressionMethod::Deflated);

@@ -10,7 +10,8 @@ use std::path::Path;
 use std::process::Command;
 
 use wetmodes::fmi::resources::guid;
-use wetmodes::packaging::fmi3::{model_description, write_fmu};
+use wetmodes::packaging::fmi3::model_description;
+use wetmodes::packaging::{FmiVersion, write_fmu};
 
 #[test]
 fn checked_in_fmi3_model_descriptions_are_up_to_date() {
@@ -38,7 +39,7 @@ fn checked_in_fmi3_model_descriptions_are_up_to_date() {
         let library = dir.join("libstand-in.so");
         std::fs::write(&library, b"stand-in for the shared library").unwrap();
         let fmu = dir.join(format!("{id}.fmu"));
-        write_fmu(&json, &fmu, &id, &library).unwrap();
+        write_fmu(FmiVersion::Fmi3, &json, &fmu, &id, &library).unwrap();
         let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
         let mut names: Vec<String> = (0..archive.len())
             .map(|i| archive.by_index(i).unwrap().name().unwrap().to_string())
@@ -142,8 +143,15 @@ fn the_fmi3_archive_holds_the_dll_as_binaries_x86_64_windows() {
         entries
     };
     let direct = dir.join("direct.fmu");
-    wetmodes::packaging::fmi3::write_fmu_for_platforms(&json, &direct, "h", &so, Some(&dll))
-        .unwrap();
+    wetmodes::packaging::write_fmu_for_platforms(
+        FmiVersion::Fmi3,
+        &json,
+        &direct,
+        "h",
+        &so,
+        Some(&dll),
+    )
+    .unwrap();
     let cli = dir.join("h.fmu");
     let out = Command::new(env!("CARGO_BIN_EXE_wetmodes"))
         .arg("fmu")
@@ -178,7 +186,8 @@ fn the_fmi3_archive_holds_the_dll_as_binaries_x86_64_windows() {
         assert_eq!(entries[2].1, b"windows library");
     }
     // A DLL that cannot be read is an error naming it, not an FMU without it.
-    let error = wetmodes::packaging::fmi3::write_fmu_for_platforms(
+    let error = wetmodes::packaging::write_fmu_for_platforms(
+        FmiVersion::Fmi3,
         &json,
         &dir.join("bad.fmu"),
         "h",

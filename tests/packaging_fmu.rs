@@ -7,7 +7,7 @@ use wetmodes::example::bodies::floating_hemisphere_model;
 use wetmodes::fmi::resources::guid;
 use wetmodes::fmi::variables::Layout;
 use wetmodes::model::Model;
-use wetmodes::packaging::{model_description, write_fmu, write_fmu_for_platforms};
+use wetmodes::packaging::{FmiVersion, model_description, write_fmu, write_fmu_for_platforms};
 
 fn scratch(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("wetmodes-pack-{tag}-{}", std::process::id()));
@@ -31,7 +31,7 @@ fn archive_holds_the_description_the_library_and_the_exact_model_bytes() {
     let library = dir.join("libfake.so");
     std::fs::write(&library, b"\x7fELF stand-in for the shared library").unwrap();
     let fmu = dir.join("hemi.fmu");
-    write_fmu(&model_path, &fmu, "hemi_fmu", &library).unwrap();
+    write_fmu(FmiVersion::Fmi2, &model_path, &fmu, "hemi_fmu", &library).unwrap();
 
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
     let names: Vec<String> = (0..archive.len())
@@ -117,11 +117,11 @@ fn bad_identifier_missing_library_and_bad_model_are_errors_naming_the_item() {
     std::fs::write(&model_path, hemisphere_bytes()).unwrap();
     let fmu = dir.join("x.fmu");
     let library = dir.join("nowhere/libwetmodes.so");
-    let err = write_fmu(&model_path, &fmu, "9lives", &library)
+    let err = write_fmu(FmiVersion::Fmi2, &model_path, &fmu, "9lives", &library)
         .unwrap_err()
         .to_string();
     assert!(err.contains("\"9lives\" is not a C identifier"), "{err}");
-    let err = write_fmu(&model_path, &fmu, "ok", &library)
+    let err = write_fmu(FmiVersion::Fmi2, &model_path, &fmu, "ok", &library)
         .unwrap_err()
         .to_string();
     assert!(
@@ -133,9 +133,16 @@ fn bad_identifier_missing_library_and_bad_model_are_errors_naming_the_item() {
     let linux = dir.join("libwetmodes.so");
     std::fs::write(&linux, b"not really a library").unwrap();
     let dll = dir.join("nowhere/wetmodes.dll");
-    let err = write_fmu_for_platforms(&model_path, &fmu, "ok", &linux, Some(&dll))
-        .unwrap_err()
-        .to_string();
+    let err = write_fmu_for_platforms(
+        FmiVersion::Fmi2,
+        &model_path,
+        &fmu,
+        "ok",
+        &linux,
+        Some(&dll),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(
         err.contains("nowhere/wetmodes.dll")
             && err.contains("win64 DLL")
@@ -143,7 +150,7 @@ fn bad_identifier_missing_library_and_bad_model_are_errors_naming_the_item() {
         "{err}"
     );
     std::fs::write(&model_path, b"{\"format\": \"something-else\"}").unwrap();
-    let err = write_fmu(&model_path, &fmu, "ok", &library)
+    let err = write_fmu(FmiVersion::Fmi2, &model_path, &fmu, "ok", &library)
         .unwrap_err()
         .to_string();
     assert!(

@@ -84,12 +84,10 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         }
     };
     // One DLL serves both versions: it exports the fmi2 and the fmi3 functions.
-    let write = if args.fmi_version == 3 {
-        packaging::fmi3::write_fmu_for_platforms
-    } else {
-        packaging::write_fmu_for_platforms
-    };
-    write(
+    let version = packaging::FmiVersion::from_number(args.fmi_version)
+        .ok_or_else(|| anyhow!("--fmi-version {} is not 2 or 3", args.fmi_version))?;
+    packaging::write_fmu_for_platforms(
+        version,
         &args.model,
         &args.output,
         &identifier,

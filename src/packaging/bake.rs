@@ -1,5 +1,5 @@
 //! `wetmodes fmu --bake`: an FMU archive (FMI 2.0 or 3.0, as [`super::write_fmu_for_platforms`]
-//! or [`super::fmi3::write_fmu`] wrote it) with the baked added mass added as
+//! wrote it) with the baked added mass added as
 //! `resources/added_mass.json` ([`crate::baked`]). The guid (FMI 3.0: the instantiationToken)
 //! becomes [`guid_baked`] of the bundled model and the baked file, so that it covers both; every
 //! other entry is kept byte for byte.

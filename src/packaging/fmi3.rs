@@ -3,9 +3,7 @@
 //! fmi3 functions beside the fmi2 ones) as `binaries/x86_64-linux/<modelIdentifier>.so`, the
 //! same win64 DLL, if given, as `binaries/x86_64-windows/<modelIdentifier>.dll`, and the same
 //! `resources/model.json`. One archive holds one FMI version: [`super::write_fmu`] writes
-//! the FMI 2.0 one.
-
-use std::path::Path;
+//! either, by its [`super::FmiVersion`].
 
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -17,8 +15,6 @@ use crate::fmi::variables::{Causality, POINT_UNIT_RADIANS, POINT_UNITS, Quantity
 use crate::fmi3::types::CATEGORY_DESCRIPTIONS;
 use crate::fmi3::variables::{Layout, Variable};
 use crate::model::Model;
-
-use super::{PackagingError, write_archive};
 
 /// The FMI 3.0 platform tuple of the library's folder (FMI 3.0 §2.5.1.1).
 pub const PLATFORM: &str = "x86_64-linux";
@@ -221,36 +217,4 @@ pub fn model_description(model: &Model, model_bytes: &[u8], model_identifier: &s
     let mut xml = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     xml.push('\n');
     xml
-}
-
-/// Writes the FMI 3.0 FMU archive `output` for the model file `model_path` (its bytes are
-/// bundled unchanged), with the shared library `library`.
-pub fn write_fmu(
-    model_path: &Path,
-    output: &Path,
-    model_identifier: &str,
-    library: &Path,
-) -> Result<(), PackagingError> {
-    write_fmu_for_platforms(model_path, output, model_identifier, library, None)
-}
-
-/// [`write_fmu`] with the win64 DLL `windows_library` too, when given, as
-/// `binaries/x86_64-windows/<modelIdentifier>.dll` (the same DLL as the FMI 2.0 archive's
-/// `binaries/win64/`: it exports both APIs).
-pub fn write_fmu_for_platforms(
-    model_path: &Path,
-    output: &Path,
-    model_identifier: &str,
-    library: &Path,
-    windows_library: Option<&Path>,
-) -> Result<(), PackagingError> {
-    write_archive(
-        model_path,
-        output,
-        model_identifier,
-        model_description,
-        [PLATFORM, WINDOWS_PLATFORM],
-        library,
-        windows_library,
-    )
 }

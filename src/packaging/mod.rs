@@ -390,20 +390,61 @@ pub fn default_windows_library(
     })
 }
 
-/// Writes the FMU archive `output` for the model file `model_path` (its bytes are bundled
-/// unchanged), with the shared library `library`.
+/// The FMI version of an archive: which modelDescription.xml it holds and which platform
+/// folders its binaries go in. The shared library is the same for both (it exports the fmi2 and
+/// the fmi3 functions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0: [`model_description`], `binaries/linux64` and `binaries/win64`.
+    Fmi2,
+    /// FMI 3.0: [`fmi3::model_description`], `binaries/x86_64-linux` and
+    /// `binaries/x86_64-windows` (FMI 3.0 §2.5.1.1).
+    Fmi3,
+}
+
+impl FmiVersion {
+    /// The version of `wetmodes fmu --fmi-version N`.
+    pub fn from_number(n: u8) -> Option<FmiVersion> {
+        match n {
+            2 => Some(FmiVersion::Fmi2),
+            3 => Some(FmiVersion::Fmi3),
+            _ => None,
+        }
+    }
+
+    fn description(self) -> fn(&Model, &[u8], &str) -> String {
+        match self {
+            FmiVersion::Fmi2 => model_description,
+            FmiVersion::Fmi3 => fmi3::model_description,
+        }
+    }
+
+    /// The binaries' folders: Linux, win64.
+    fn platforms(self) -> [&'static str; 2] {
+        match self {
+            FmiVersion::Fmi2 => ["linux64", "win64"],
+            FmiVersion::Fmi3 => [fmi3::PLATFORM, fmi3::WINDOWS_PLATFORM],
+        }
+    }
+}
+
+/// Writes the FMU archive `output` of `version` for the model file `model_path` (its bytes are
+/// bundled unchanged), with the shared library `library`.
 pub fn write_fmu(
+    version: FmiVersion,
     model_path: &Path,
     output: &Path,
     model_identifier: &str,
     library: &Path,
 ) -> Result<(), PackagingError> {
-    write_fmu_for_platforms(model_path, output, model_identifier, library, None)
+    write_fmu_for_platforms(version, model_path, output, model_identifier, library, None)
 }
 
-/// [`write_fmu`] with the win64 DLL `windows_library` too, when given, as
-/// `binaries/win64/<modelIdentifier>.dll`.
+/// [`write_fmu`] with the win64 DLL `windows_library` too, when given, in the version's win64
+/// folder (`binaries/win64/<modelIdentifier>.dll`, FMI 3.0
+/// `binaries/x86_64-windows/<modelIdentifier>.dll`).
 pub fn write_fmu_for_platforms(
+    version: FmiVersion,
     model_path: &Path,
     output: &Path,
     model_identifier: &str,
@@ -414,8 +455,8 @@ pub fn write_fmu_for_platforms(
         model_path,
         output,
         model_identifier,
-        model_description,
-        ["linux64", "win64"],
+        version.description(),
+        version.platforms(),
         library,
         windows_library,
     )
