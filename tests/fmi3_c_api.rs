@@ -7,6 +7,8 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
+mod common;
+
 use wetmodes::example::bodies::floating_hemisphere_model;
 use wetmodes::fmi::resources::guid;
 use wetmodes::fmi3::types::Status;
@@ -1237,28 +1239,10 @@ fn random_call_sequences_obey_the_rules() {
     unsafe { fmi3FreeInstance(c) };
 }
 
-/// The hemisphere with two points, one with rotations (bow) and one without (engine), as in
-/// tests/fmi_points.rs; its own density, so its own added-mass cache entry.
+/// The hemisphere with two points (tests/common), its own density, so its own added-mass cache
+/// entry.
 fn point_model() -> wetmodes::model::Model {
-    use wetmodes::model::Point;
-    let model = floating_hemisphere_model(2.0, 4, &[(1, 0.8, 5000.0), (3, 2.1, 3000.0)]).unwrap();
-    let points = vec![
-        Point {
-            name: "bow".to_string(),
-            position: [2.0, 0.0, 0.0],
-            shape: vec![[0.0, 0.0, 1.0], [0.2, 0.0, 0.6]],
-            rotation: Some(vec![[0.0, 0.3, 0.0], [0.01, -0.2, 0.05]]),
-        },
-        Point {
-            name: "engine".to_string(),
-            position: [-1.0, 0.0, -0.5],
-            shape: vec![[0.0, 0.1, -0.4], [0.05, 0.0, 0.9]],
-            rotation: None,
-        },
-    ];
-    let mut model = model.with_points("test", points).unwrap();
-    model.fluid.density = 1013.0;
-    model
+    common::hemisphere_with_points(1013.0)
 }
 
 /// The point ports as 3-vectors: FMI 3.0 `bow.force` etc. carry the FMI 2.0 scalars

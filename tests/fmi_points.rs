@@ -8,37 +8,20 @@
 //! l + l̇h and B l + B l̇ h differently: measured 1.4e-16 relative on the outputs, 4e-17 on the
 //! inputs (tolerances 1e-12 and 1e-14).
 
+mod common;
 mod fmi_support;
 
 use std::ffi::c_int;
 
 use fmi_support::*;
-use wetmodes::example::bodies::floating_hemisphere_model;
 use wetmodes::fmi::variables::{Layout, Variable};
 use wetmodes::fmi2::types::Status;
 use wetmodes::fmi2::*;
-use wetmodes::model::{Model, Point};
+use wetmodes::model::Model;
 
 fn model() -> Model {
-    let model = floating_hemisphere_model(2.0, 4, &[(1, 0.8, 5000.0), (3, 2.1, 3000.0)]).unwrap();
-    let points = vec![
-        Point {
-            name: "bow".to_string(),
-            position: [2.0, 0.0, 0.0],
-            shape: vec![[0.0, 0.0, 1.0], [0.2, 0.0, 0.6]],
-            rotation: Some(vec![[0.0, 0.3, 0.0], [0.01, -0.2, 0.05]]),
-        },
-        Point {
-            name: "engine".to_string(),
-            position: [-1.0, 0.0, -0.5],
-            shape: vec![[0.0, 0.1, -0.4], [0.05, 0.0, 0.9]],
-            rotation: None,
-        },
-    ];
-    let mut model = model.with_points("test", points).unwrap();
     // Its own added-mass cache entry (the guid is the model's digest).
-    model.fluid.density = 1011.0;
-    model
+    common::hemisphere_with_points(1011.0)
 }
 
 fn layout(model: &Model) -> Layout {

@@ -115,3 +115,30 @@ pub fn bundled_ship(
     let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), &id).unwrap();
     (id, json, bytes, model)
 }
+
+/// The floating hemisphere (radius 2 m, 48 panels, radial modes P1 and P3) with two points, one
+/// with rotations (bow) and one without (engine), at the fluid density `density`: each test
+/// takes its own, so that its model has its own guid and entry in the FMU's added-mass cache.
+/// The point-port tests of both FMI versions (tests/fmi_points.rs, tests/fmi3_c_api.rs).
+pub fn hemisphere_with_points(density: f64) -> Model {
+    use wetmodes::example::bodies::floating_hemisphere_model;
+    use wetmodes::model::Point;
+    let model = floating_hemisphere_model(2.0, 4, &[(1, 0.8, 5000.0), (3, 2.1, 3000.0)]).unwrap();
+    let points = vec![
+        Point {
+            name: "bow".to_string(),
+            position: [2.0, 0.0, 0.0],
+            shape: vec![[0.0, 0.0, 1.0], [0.2, 0.0, 0.6]],
+            rotation: Some(vec![[0.0, 0.3, 0.0], [0.01, -0.2, 0.05]]),
+        },
+        Point {
+            name: "engine".to_string(),
+            position: [-1.0, 0.0, -0.5],
+            shape: vec![[0.0, 0.1, -0.4], [0.05, 0.0, 0.9]],
+            rotation: None,
+        },
+    ];
+    let mut model = model.with_points("test", points).unwrap();
+    model.fluid.density = density;
+    model
+}
