@@ -2,11 +2,22 @@
 //! once, when its FMU is packaged (`wetmodes fmu --bake`), and stored beside the model in the
 //! FMU's resources, so that initialization need not run the BEM.
 //!
-//! The file records what it was computed from: the wetmodes version and the SHA-256 of the
-//! model file's bytes. [`BakedAddedMass::read`] refuses a file that does not match the bundled
-//! model, this wetmodes version, the model's density or its modes, or whose matrix is not a
-//! finite symmetric M×M matrix with a positive diagonal. The FMU's guid covers the file's bytes
-//! ([`crate::fmi::resources::guid_baked`]).
+//! The file records what it was computed from: the wetmodes version, the SHA-256 of the model
+//! file's bytes, and the digest of what else determines A ([`a_sha256`]: the BEM's options and
+//! the code that computes A, digested by `build.rs` when wetmodes is built).
+//! [`BakedAddedMass::read`] refuses a file that does not match the bundled model, this wetmodes
+//! version, this build's BEM code with the FMU's BEM options, the model's density or its modes,
+//! or whose matrix is not a finite symmetric M×M matrix with a positive diagonal. The FMU's guid
+//! covers the file's bytes ([`crate::fmi::resources::guid_baked`]).
+//!
+//! Why a build-time digest rather than a format number to bump by hand: a constant is only as
+//! strict as the discipline of the people who change the BEM (a forgotten bump lets two builds
+//! of one version accept each other's A), and a test that forces the bump would have to pin
+//! either the source text (failing on every edit of `src/bem`) or the numbers of A (fragile
+//! round-off across thread counts, and blind to changes below its tolerance). The digest is
+//! exact and needs nobody: any change to those files, or to Cargo.lock, gives another. Its cost
+//! is that an edit that cannot change A (a comment) also refuses older baked files; baking again
+//! is one `wetmodes fmu --bake`.
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -18,7 +29,31 @@ use crate::model::Model;
 use crate::wet;
 
 /// The value of the file's `format` field.
-pub const FORMAT: &str = "wetmodes-baked-added-mass 1";
+pub const FORMAT: &str = "wetmodes-baked-added-mass 2";
+
+/// SHA-256 (hex) of the source that computes A and the wet analysis and of Cargo.lock, as
+/// `build.rs` digested them for this build.
+pub const A_CODE_SHA256: &str = env!("WETMODES_A_CODE_SHA256");
+
+/// The digest of what, besides the model file, determines A: the BEM options that change it
+/// (the solver and its tolerance, the symmetry, the edge grading; not the thread count, which
+/// changes only round-off, nor progress reporting) and [`A_CODE_SHA256`]. SHA-256, hex.
+pub fn a_sha256(options: &bem::Options) -> String {
+    // Destructured, so that a new option has to be placed here (in the digest or not).
+    let bem::Options {
+        solver,
+        progress: _,
+        steps: _,
+        use_symmetry,
+        threads: _,
+        edge_grading,
+    } = options;
+    let text = format!(
+        "code {A_CODE_SHA256}\nsolver {solver:?}\nuse_symmetry {use_symmetry}\n\
+         edge_grading {edge_grading:?}\n"
+    );
+    sha256_hex(text.as_bytes())
+}
 
 /// A and the wet frequencies of a model at its density, with their provenance.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -29,6 +64,10 @@ pub struct BakedAddedMass {
     pub wetmodes_version: String,
     /// SHA-256 of the model file's bytes, 64 lower-case hex digits.
     pub model_sha256: String,
+    /// [`a_sha256`] of the BEM options A was computed with (empty in a file of format 1, which
+    /// the format check refuses).
+    #[serde(default)]
+    pub a_sha256: String,
     /// The fluid density A was computed for, kg/m³ (the model's; A scales linearly with it).
     pub density: f64,
     /// The model's mode names, in its order.
@@ -81,6 +120,7 @@ impl BakedAddedMass {
             format: FORMAT.to_string(),
             wetmodes_version: env!("CARGO_PKG_VERSION").to_string(),
             model_sha256: sha256_hex(model_bytes),
+            a_sha256: a_sha256(options),
             density: model.fluid.density,
             mode_names: model.modes.iter().map(|m| m.name.clone()).collect(),
             added_mass: (0..m)
@@ -96,7 +136,8 @@ impl BakedAddedMass {
     }
 
     /// Reads the baked file `file` (its bytes `bytes`) and checks that it belongs to `model`,
-    /// read from the bytes `model_bytes`, and to this wetmodes version.
+    /// read from the bytes `model_bytes`, to this wetmodes version and build, and to the BEM
+    /// options the FMU computes A with when it has no baked file ([`bem::Options::default`]).
     pub fn read(
         bytes: &[u8],
         file: &str,
@@ -123,6 +164,15 @@ impl BakedAddedMass {
             return Err(mismatch(format!(
                 "computed by wetmodes {}, this is wetmodes {version}",
                 baked.wetmodes_version
+            )));
+        }
+        let own = a_sha256(&bem::Options::default());
+        if baked.a_sha256 != own {
+            return Err(mismatch(format!(
+                "computed with BEM code or options of digest {} (a_sha256), this build's with \
+                 the FMU's options is {own}: another build of wetmodes {version}, or other BEM \
+                 options",
+                baked.a_sha256
             )));
         }
         let digest = sha256_hex(model_bytes);

@@ -83,6 +83,19 @@ impl Drop for Fixture {
     }
 }
 
+/// Instantiates an FMU of the model file `model` with the baked file `baked`, by the guid made
+/// for their bytes; asserts that fmi2Instantiate refuses it (NULL) and returns what it logged.
+fn refused(tag: &str, model: &[u8], baked: &[u8]) -> String {
+    let fixture = Fixture::new(tag, model, Some(baked));
+    let log = new_log();
+    assert!(
+        fixture
+            .instantiate(&guid_baked(model, baked), log)
+            .is_null()
+    );
+    logged(log)
+}
+
 /// Initializes `c` at the density `rho` and returns A and the wet frequencies.
 fn initialized_outputs(c: Component, rho: f64) -> Vec<f64> {
     let layout = Layout::new(M);
@@ -170,13 +183,7 @@ fn a_tampered_or_foreign_baked_file_is_refused_with_a_logged_error() {
     let log = new_log();
     assert!(fixture.instantiate(&original_guid, log).is_null());
     assert!(logged(log).contains("not symmetric"), "{}", logged(log));
-    let log = new_log();
-    assert!(
-        fixture
-            .instantiate(&guid_baked(&bytes, &tampered), log)
-            .is_null()
-    );
-    let text = logged(log);
+    let text = refused("tampered-own-guid", &bytes, &tampered);
     assert!(
         text.contains("added_mass.json") && text.contains("not symmetric"),
         "{text}"
@@ -184,14 +191,7 @@ fn a_tampered_or_foreign_baked_file_is_refused_with_a_logged_error() {
 
     let other = model_bytes(1000.0);
     let foreign = bake(&other).to_json().into_bytes();
-    let fixture = Fixture::new("foreign", &bytes, Some(&foreign));
-    let log = new_log();
-    assert!(
-        fixture
-            .instantiate(&guid_baked(&bytes, &foreign), log)
-            .is_null()
-    );
-    let text = logged(log);
+    let text = refused("foreign", &bytes, &foreign);
     assert!(text.contains("does not belong to this FMU"), "{text}");
     assert!(text.contains("SHA-256"), "{text}");
 }
@@ -213,6 +213,14 @@ fn the_checks_of_a_baked_file() {
             "computed by wetmodes 0.0.0",
         ),
         (Box::new(|b| b.format = "other".into()), "format \"other\""),
+        (
+            Box::new(|b| b.format = "wetmodes-baked-added-mass 1".into()),
+            "format \"wetmodes-baked-added-mass 1\", expected \"wetmodes-baked-added-mass 2\"",
+        ),
+        (
+            Box::new(|b| b.a_sha256 = "0".repeat(64)),
+            "computed with BEM code or options of digest 0000",
+        ),
         (Box::new(|b| b.density = 1000.0), "density 1000"),
         (Box::new(|b| b.mode_names.swap(0, 1)), "modes ["),
         (Box::new(|b| b.added_mass[1][1] = -1.0), "is not positive"),
@@ -236,6 +244,45 @@ fn the_checks_of_a_baked_file() {
         error.to_string().contains("not a baked added mass"),
         "{error}"
     );
+}
+
+/// The baked file records the digest of what determines A besides the model (the BEM options and
+/// the build's BEM code, `baked::a_sha256`): a file of another build (here: its digest changed,
+/// as another build's would be) or computed with other BEM options (the full system instead of
+/// the symmetric halves, which gives another A to the solver tolerance) is refused by
+/// fmi2Instantiate with the reason logged, even with the guid made for its bytes.
+#[test]
+fn a_baked_file_of_another_build_or_other_bem_options_is_refused() {
+    use wetmodes::baked::{A_CODE_SHA256, a_sha256};
+    let bytes = model_bytes(1010.0);
+    let baked = bake(&bytes);
+    let own = a_sha256(&wetmodes::bem::Options::default());
+    assert_eq!(baked.a_sha256, own);
+    assert_eq!(A_CODE_SHA256.len(), 64);
+    assert_ne!(own, A_CODE_SHA256, "the options are part of the digest");
+
+    let mut other_build = baked.clone();
+    other_build.a_sha256 = wetmodes::baked::sha256_hex(b"another build of the BEM");
+    let other_build = other_build.to_json().into_bytes();
+    let text = refused("other-build", &bytes, &other_build);
+    assert!(
+        text.contains("added_mass.json")
+            && text.contains("computed with BEM code or options of digest")
+            && text.contains(&own)
+            && text.contains("does not belong to this FMU"),
+        "{text}"
+    );
+
+    let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), "test model").unwrap();
+    let full = wetmodes::bem::Options {
+        use_symmetry: false,
+        ..Default::default()
+    };
+    let unsymmetric = BakedAddedMass::compute(&model, &bytes, &full).unwrap();
+    assert_ne!(unsymmetric.a_sha256, own);
+    let unsymmetric = unsymmetric.to_json().into_bytes();
+    let text = refused("other-options", &bytes, &unsymmetric);
+    assert!(text.contains("BEM code or options"), "{text}");
 }
 
 /// FMI 3.0: the instance of a baked FMU takes A from the file and gives the FMI 2.0 baked
