@@ -303,3 +303,22 @@ pub unsafe fn deserialize<L: Logger>(
         Err(status) => status,
     }
 }
+
+/// Exported functions of a version whose whole work is one expression on the instance under
+/// the guard: each is written as its C signature (the handle first) and `=> |instance| work`,
+/// in which `CALL` is the function's name. Expanded where the version's `with_instance` (for
+/// its handle and instance types) and `Status` are in scope; the doc comments given (with the
+/// `# Safety` contract) are the function's.
+macro_rules! forwarded {
+    ($($(#[$attr:meta])* fn $name:ident($c:ident: $handle:ty $(, $arg:ident: $ty:ty)* $(,)?)
+        => |$i:ident| $work:expr;)*) => {$(
+        $(#[$attr])*
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name($c: $handle, $($arg: $ty),*) -> Status {
+            const CALL: &str = stringify!($name);
+            // SAFETY: the contract in the function's doc, forwarded.
+            unsafe { with_instance($c, CALL, |$i| $work) }
+        }
+    )*};
+}
+pub(crate) use forwarded;
