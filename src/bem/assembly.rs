@@ -20,6 +20,8 @@
 //! Every row is divided by its diagonal (a Jacobi scaling that leaves the solution unchanged and
 //! clusters the spectrum for the iterative solver).
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 use crate::bilinear;
@@ -27,7 +29,7 @@ use crate::model::{DryMode, Mesh};
 
 use super::BemError;
 use super::element::{Element, Sample};
-use super::kernel::{Kernel, free_space};
+use super::kernel::{Image, Kernel, free_space};
 use super::quadrature::{Point, duffy_at, duffy_corner, gauss_square};
 use crate::geometry::{distance, dot};
 
@@ -73,20 +75,13 @@ fn normal_velocity(e: &Element, smp: &Sample, mode: &DryMode) -> f64 {
 struct Far {
     x: [[f64; 4]; 3],
     normal: [[f64; 4]; 3],
-    /// `q[p·M + r]`: mode r's normal velocity (Σ_b N_b u_rb)·n dS at point p (m³ per unit ṗ),
-    /// mode-minor so that the contraction with the kernel runs along the modes.
-    q: Vec<f64>,
 }
 
 impl Far {
-    fn new(e: &Element, points: &[Sample], modes: &[DryMode]) -> Far {
+    fn new(points: &[Sample]) -> Far {
         Far {
             x: std::array::from_fn(|k| std::array::from_fn(|p| points[p].x[k])),
             normal: std::array::from_fn(|k| std::array::from_fn(|p| points[p].normal[k])),
-            q: points
-                .iter()
-                .flat_map(|smp| modes.iter().map(move |mode| normal_velocity(e, smp, mode)))
-                .collect(),
         }
     }
 }
@@ -109,6 +104,10 @@ pub(crate) struct Discretization<'a> {
     pub(super) modes: &'a [DryMode],
     pub(super) elements: Vec<Element>,
     far: Vec<Far>,
+    /// `far_q[(4e + p)·M + r]`: mode r's normal velocity (Σ_b N_b u_rb)·n dS at point p of
+    /// the 2 × 2 rule of element e (m³ per unit ṗ): a row-major (4 elements × M) matrix, that
+    /// the far single layer of a block of rows is multiplied with.
+    far_q: Vec<f64>,
     /// The 2 × 2 rule's shape functions, `far_shape[p][a]` = N_a at point p (same for every
     /// element).
     far_shape: [[f64; 4]; 4],
@@ -131,9 +130,19 @@ impl<'a> Discretization<'a> {
             .collect();
         let far_rule = gauss_square(2);
         let near_rule = gauss_square(4);
-        let far = elements
+        let far_samples: Vec<Vec<Sample>> = elements
             .iter()
-            .map(|e| Far::new(e, &e.samples(&far_rule, 0.0, 0.0, 1.0), modes))
+            .map(|e| e.samples(&far_rule, 0.0, 0.0, 1.0))
+            .collect();
+        let far = far_samples.iter().map(|points| Far::new(points)).collect();
+        let far_q = elements
+            .iter()
+            .zip(&far_samples)
+            .flat_map(|(e, points)| {
+                points.iter().flat_map(move |smp| {
+                    modes.iter().map(move |mode| normal_velocity(e, smp, mode))
+                })
+            })
             .collect();
         let far_shape = std::array::from_fn(|p| bilinear::shape(far_rule[p].s, far_rule[p].t));
         let near = elements
@@ -160,6 +169,7 @@ impl<'a> Discretization<'a> {
             modes,
             elements,
             far,
+            far_q,
             far_shape,
             near,
             corner_modes,
@@ -183,8 +193,11 @@ pub(crate) struct System {
 
 /// Where one source's integrals over an element near it go, in one collocation row.
 struct Row<'r> {
-    /// Σ σ ∫ N_j ∂G0/∂n dS per mesh node j, for the source's image group.
+    /// Σ σ ∫ N_j ∂G0/∂n dS per mesh node j, for the source's row and image group, at
+    /// `double_layer[j·stride + slot]`.
     double_layer: &'r mut [f64],
+    slot: usize,
+    stride: usize,
     /// Σ ∫ ∂G0/∂n dS with every σ = +1 (the closed-surface identity; Σ_a N_a = 1), all groups.
     closed: &'r mut f64,
     /// Per target, the single-layer moments Σ w_t σ ∫ G0 N_b n_c dS of the element, index
@@ -221,7 +234,7 @@ impl Row<'_> {
             }
         }
         for (node, h) in nodes.into_iter().zip(double_layer) {
-            self.double_layer[node] += sign * h;
+            self.double_layer[node * self.stride + self.slot] += sign * h;
         }
         for (target, &w) in self.moments.iter_mut().zip(self.weights) {
             let f = sign * w;
@@ -274,10 +287,10 @@ fn add_far(
     }
 }
 
-/// b_r −= Σ_p combined_p q_rp for the modes of each target, then clears `combined`.
-fn contract_far(rhs: &mut [f64], combined: &mut [[f64; 4]], far: &Far, targets: &[Target]) {
+/// b_r −= Σ_p combined_p q_rp for the modes of each target, then clears `combined`; `q` is
+/// the element's rows of [`Discretization::far_q`].
+fn contract_far(rhs: &mut [f64], combined: &mut [[f64; 4]], q: &[f64], targets: &[Target]) {
     let m = rhs.len();
-    let q = &far.q;
     for (c, target) in combined.iter_mut().zip(targets) {
         let range = target.modes.clone();
         let (q0, q1) = (&q[range.clone()], &q[m + range.start..m + range.end]);
@@ -292,20 +305,22 @@ fn contract_far(rhs: &mut [f64], combined: &mut [[f64; 4]], far: &Far, targets: 
     }
 }
 
-/// b_r −= Σ_bc moment_bc u_r,bc for the modes of each target, then clears `moments`.
+/// b_r −= Σ_bc moment_bc u_r,bc for the modes r of each target, b_r at `rhs[r·stride]`, then
+/// clears `moments`.
 fn contract_near(
     rhs: &mut [f64],
+    stride: usize,
     moments: &mut [[f64; 12]],
     corner_modes: &[f64],
     targets: &[Target],
 ) {
-    let m = rhs.len();
+    let m = corner_modes.len() / 12;
     for (moment, target) in moments.iter_mut().zip(targets) {
         let range = target.modes.clone();
         for (i, &f) in moment.iter().enumerate() {
             let u = &corner_modes[i * m + range.start..i * m + range.end];
-            for (b, v) in rhs[range.clone()].iter_mut().zip(u) {
-                *b -= f * v;
+            for (mode, v) in range.clone().zip(u) {
+                rhs[mode * stride] -= f * v;
             }
         }
         *moment = [0.0; 12];
@@ -345,16 +360,6 @@ pub(crate) struct Target {
     pub parity: f64,
     /// Its modes among the discretization's modes.
     pub modes: std::ops::Range<usize>,
-}
-
-/// An image of a collocation point: its group, position and sign, and whether it is the node
-/// itself (then singular on the elements holding the node).
-#[derive(Clone, Copy)]
-struct Source {
-    group: usize,
-    y: [f64; 3],
-    sign: f64,
-    on_node: bool,
 }
 
 /// A block of consecutive rows of every target that has them.
@@ -434,160 +439,409 @@ pub(crate) fn assemble(
                 .collect()
         })
         .collect();
-    let target_count = targets.len();
+    // The images in one list (group by group), each with its group, and the factor of each
+    // image's single layer in each target: alpha[t][k] = σ_k · weights[g_k][t].
+    let images: Vec<(usize, Image)> = groups
+        .iter()
+        .enumerate()
+        .flat_map(|(g, images)| images.iter().map(move |&image| (g, image)))
+        .collect();
+    let alpha: Vec<Vec<f64>> = (0..targets.len())
+        .map(|t| {
+            images
+                .iter()
+                .map(|(g, image)| image.sign * weights[*g][t])
+                .collect()
+        })
+        .collect();
+    // The nodes the surface's elements use (the double-layer scratch is cleared there only).
+    let mut used = vec![false; nodes];
+    disc.elements
+        .iter()
+        .flat_map(|e| e.nodes)
+        .for_each(|n| used[n] = true);
+    let used: Vec<usize> = (0..nodes).filter(|&n| used[n]).collect();
+    let context = BlockContext {
+        mesh,
+        disc,
+        order,
+        targets,
+        images: &images,
+        weights: &weights,
+        alpha: &alpha,
+        used: &used,
+        tolerance,
+    };
     blocks.into_par_iter().try_for_each_init(
-        || {
-            (
-                vec![0.0; nodes * ROW_BLOCK * group_count],
-                vec![0.0; ROW_BLOCK],
-                vec![0.0; total_modes * ROW_BLOCK],
-                vec![[0.0; 4]; target_count],
-                vec![[0.0; 12]; target_count],
-            )
-        },
-        |(scratch, closed, scratch_rhs, combined, moments), mut block| {
-            let Block { first, rows, .. } = block;
-            scratch.iter_mut().for_each(|v| *v = 0.0);
-            closed.iter_mut().for_each(|v| *v = 0.0);
-            scratch_rhs.iter_mut().for_each(|v| *v = 0.0);
-            // The images of each ξ: an image that falls on ξ itself (the direct term, or the
-            // mirror y → −y of a node on the plane y = 0) is singular on the elements holding ξ.
-            let sources: Vec<Vec<Source>> = (first..first + rows)
-                .map(|i| {
-                    let xi = mesh.nodes[order[i]];
-                    groups
-                        .iter()
-                        .enumerate()
-                        .flat_map(|(g, images)| {
-                            images.iter().map(move |image| {
-                                let y = image.source(xi);
-                                Source {
-                                    group: g,
-                                    y,
-                                    sign: image.sign,
-                                    on_node: distance(y, xi) <= tolerance,
-                                }
-                            })
-                        })
-                        .collect()
-                })
-                .collect();
-            for index in 0..disc.elements.len() {
-                let e = &disc.elements[index];
-                let c = e.centroid;
-                let size2 = e.size * e.size;
-                for r in 0..rows {
-                    let node = order[first + r];
-                    let holds_node = &disc.node_elements[node];
-                    let (mut any_far, mut any_near) = (false, false);
-                    // By reference: a copy of each source to the stack, read back as a vector
-                    // of two of its coordinates, stalled store forwarding (perf annotate, ~10 %
-                    // of the hemisphere's assembly).
-                    for source in &sources[r] {
-                        let (group, sign, on_node) = (source.group, source.sign, source.on_node);
-                        let y = &source.y;
-                        let offset = (r * group_count + group) * nodes;
-                        let double_layer = &mut scratch[offset..offset + nodes];
-                        // (The element's own nodes are compared first: most elements do not
-                        // hold the node, and the list of those that do is then not read.)
-                        let corner = (on_node && e.nodes.contains(&node))
-                            .then(|| holds_node.iter().find(|(el, _)| *el == index))
-                            .flatten();
-                        let distance2 =
-                            (y[0] - c[0]).powi(2) + (y[1] - c[1]).powi(2) + (y[2] - c[2]).powi(2);
-                        // The rule by distance: 2 × 2 far, 4 × 4 near, subdivided nearer, Duffy
-                        // on the elements that hold the source.
-                        if corner.is_none() && distance2 >= FAR_RATIO * FAR_RATIO * size2 {
-                            add_far(
-                                double_layer,
-                                &mut closed[r],
-                                combined,
-                                &weights[group],
-                                e.nodes,
-                                &disc.far[index],
-                                &disc.far_shape,
-                                *y,
-                                sign,
-                            );
-                            any_far = true;
-                            continue;
-                        }
-                        any_near = true;
-                        let mut row = Row {
-                            double_layer,
-                            closed: &mut closed[r],
-                            moments,
-                            weights: &weights[group],
-                        };
-                        match corner {
-                            Some(&(_, corner)) => singular(disc, index, corner, *y, sign, &mut row),
-                            None if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 => {
-                                row.add(e.nodes, SAME_CORNERS, &disc.near[index], *y, sign)
-                            }
-                            None => subdivide(disc, e, *y, sign, [0.0, 0.0, 1.0], 0, &mut row),
-                        }
-                    }
-                    let rhs = &mut scratch_rhs[r * total_modes..(r + 1) * total_modes];
-                    if any_far {
-                        contract_far(rhs, combined, &disc.far[index], targets);
-                    }
-                    if any_near {
-                        contract_near(rhs, moments, &disc.corner_modes[index], targets);
-                    }
-                }
-            }
-            for r in 0..rows {
-                let i = first + r;
-                let node = order[i];
-                let double_layers = (0..group_count).map(|g| {
-                    let offset = (r * group_count + g) * nodes;
-                    &scratch[offset..offset + nodes]
-                });
-                let double_layers: Vec<&[f64]> = double_layers.collect();
-                let free_term = 1.0 + closed[r];
-                for (t, target) in targets.iter().enumerate() {
-                    if i >= target.unknowns {
-                        continue;
-                    }
-                    let weight = |g: usize| if g == 0 { 1.0 } else { target.parity };
-                    let h = |j: usize| -> f64 {
-                        double_layers
-                            .iter()
-                            .enumerate()
-                            .map(|(g, row)| weight(g) * row[j])
-                            .sum()
-                    };
-                    let diagonal = free_term - h(node);
-                    if !(diagonal.is_finite() && diagonal > 0.0) {
-                        return Err(BemError::Diagonal {
-                            node,
-                            position: mesh.nodes[node],
-                            diagonal,
-                        });
-                    }
-                    let n = target.unknowns;
-                    let matrix_rows = block.matrices[t].as_deref_mut().expect("rows of target");
-                    let matrix_row = &mut matrix_rows[r * n..(r + 1) * n];
-                    for (u, &j) in order[..n].iter().enumerate() {
-                        matrix_row[u] = -h(j) / diagonal;
-                    }
-                    matrix_row[i] = 1.0;
-                    let m = target.modes.len();
-                    let rhs = block.rhs[t].as_deref_mut().expect("rows of target");
-                    // The groups' single layers were combined with the target's weights as
-                    // they were integrated.
-                    let b = &scratch_rhs[r * total_modes..(r + 1) * total_modes];
-                    for (k, mode) in target.modes.clone().enumerate() {
-                        rhs[r * m + k] = b[mode] / diagonal;
-                    }
-                    block.free_terms[t].as_deref_mut().expect("rows of target")[r] = free_term;
-                }
-            }
-            rows_done(rows);
-            Ok(())
+        || Scratch::new(nodes, images.len(), group_count, total_modes, targets.len()),
+        |scratch, mut block| {
+            context.assemble_block(scratch, &mut block)?;
+            rows_done(block.rows);
+            Ok::<(), BemError>(())
         },
     )?;
     Ok(systems)
+}
+
+/// What every block of [`assemble`] reads.
+struct BlockContext<'c> {
+    mesh: &'c Mesh,
+    disc: &'c Discretization<'c>,
+    order: &'c [usize],
+    targets: &'c [Target],
+    /// Every image term with its group, group by group.
+    images: &'c [(usize, Image)],
+    /// `weights[g][t]`: the factor of image group g in target t.
+    weights: &'c [Vec<f64>],
+    /// `alpha[t][k]`: σ_k times the weight of image k's group in target t.
+    alpha: &'c [Vec<f64>],
+    /// The mesh nodes the elements use.
+    used: &'c [usize],
+    /// [`Mesh::length_tolerance`]: an image this close to its node is the node.
+    tolerance: f64,
+}
+
+/// The work space of one thread's blocks.
+struct Scratch {
+    /// Σ σ ∫ N_j ∂G0/∂n dS per mesh node j, row r of the block and image group g, node-major:
+    /// `double_layer[j·stride + g·ROW_BLOCK + r]`, stride = ROW_BLOCK × groups (an element's
+    /// corners then add to contiguous runs of rows).
+    double_layer: Vec<f64>,
+    stride: usize,
+    /// Σ ∫ ∂G0/∂n dS per row, every σ = +1 (the closed-surface identity).
+    closed: [f64; ROW_BLOCK],
+    /// The right-hand side per mode and row: `rhs[mode·ROW_BLOCK + r]`.
+    rhs: Vec<f64>,
+    /// The block's image sources, image-major (index k·rows + r for image k of row r):
+    /// coordinates, and whether the image falls on its node.
+    source: [Vec<f64>; 3],
+    on_node: Vec<bool>,
+    /// Per source, whether an element is far from it (the 2 × 2 rule).
+    far: Vec<bool>,
+    /// Per point p of the 2 × 2 rule and source: G0 and ∂G0/∂n, zero for sources not far.
+    g: [Vec<f64>; 4],
+    dg: [Vec<f64>; 4],
+    /// Per target, the far single layer Σ_k alpha[t][k] G0 of each row at each 2 × 2 point of
+    /// the current chunk of [`CHUNK`] elements, column-major: `single[t][(4e + p)·ROW_BLOCK +
+    /// r]` for element e of the chunk (multiplied with [`Discretization::far_q`] per chunk).
+    single: Vec<Vec<f64>>,
+    /// Per target: the single-layer moments of a near element ([`Row::moments`]).
+    moments: Vec<[f64; 12]>,
+}
+
+/// Elements whose far single layers are multiplied with the modes' normal velocities together
+/// (one matrix product per chunk and target).
+const CHUNK: usize = 128;
+
+impl Scratch {
+    fn new(nodes: usize, images: usize, groups: usize, modes: usize, targets: usize) -> Scratch {
+        let sources = images * ROW_BLOCK;
+        Scratch {
+            double_layer: vec![0.0; nodes * ROW_BLOCK * groups],
+            stride: ROW_BLOCK * groups,
+            closed: [0.0; ROW_BLOCK],
+            rhs: vec![0.0; modes * ROW_BLOCK],
+            source: std::array::from_fn(|_| vec![0.0; sources]),
+            on_node: vec![false; sources],
+            far: vec![false; sources],
+            g: std::array::from_fn(|_| vec![0.0; sources]),
+            dg: std::array::from_fn(|_| vec![0.0; sources]),
+            single: vec![vec![0.0; 4 * CHUNK * ROW_BLOCK]; targets],
+            moments: vec![[0.0; 12]; targets],
+        }
+    }
+}
+
+impl BlockContext<'_> {
+    /// Assembles the rows of `block` and writes them into its targets' systems.
+    fn assemble_block(&self, scratch: &mut Scratch, block: &mut Block) -> Result<(), BemError> {
+        let disc = self.disc;
+        let (first, rows) = (block.first, block.rows);
+        let image_count = self.images.len();
+        let count = image_count * rows;
+        let stride = scratch.stride;
+        for &node in self.used {
+            scratch.double_layer[node * stride..(node + 1) * stride].fill(0.0);
+        }
+        scratch.closed = [0.0; ROW_BLOCK];
+        scratch.rhs.fill(0.0);
+        // The images of each ξ: an image that falls on ξ itself (the direct term, or the
+        // mirror y → −y of a node on the plane y = 0) is singular on the elements holding ξ.
+        for (k, (_, image)) in self.images.iter().enumerate() {
+            for r in 0..rows {
+                let xi = self.mesh.nodes[self.order[first + r]];
+                let y = image.source(xi);
+                let s = k * rows + r;
+                for c in 0..3 {
+                    scratch.source[c][s] = y[c];
+                }
+                scratch.on_node[s] = distance(y, xi) <= self.tolerance;
+            }
+        }
+        let elements = disc.elements.len();
+        for chunk in (0..elements).step_by(CHUNK) {
+            let chunk = chunk..(chunk + CHUNK).min(elements);
+            for index in chunk.clone() {
+                let e = &disc.elements[index];
+                // The rule by distance: 2 × 2 far, 4 × 4 near, subdivided nearer, Duffy on the
+                // elements that hold the source. (An image on a node of the element lies
+                // within one element size of its centroid, so the distance alone tells the
+                // far ones.)
+                let c = e.centroid;
+                let far_distance2 = FAR_RATIO * FAR_RATIO * e.size * e.size;
+                let [sx, sy, sz] = &scratch.source;
+                let mut far_count = 0;
+                for (((far, x), y), z) in scratch.far[..count].iter_mut().zip(sx).zip(sy).zip(sz) {
+                    let distance2 = (x - c[0]).powi(2) + (y - c[1]).powi(2) + (z - c[2]).powi(2);
+                    *far = distance2 >= far_distance2;
+                    far_count += *far as usize;
+                }
+                let column = 4 * (index - chunk.start) * ROW_BLOCK;
+                if far_count > 0 {
+                    self.add_far(scratch, index, rows, column);
+                } else {
+                    for single in &mut scratch.single {
+                        single[column..column + 4 * ROW_BLOCK].fill(0.0);
+                    }
+                }
+                if far_count < count {
+                    self.add_near(scratch, index, first, rows);
+                }
+            }
+            self.contract_single(scratch, chunk, rows);
+        }
+        self.write_rows(scratch, block)
+    }
+
+    /// The 2 × 2 rule of element `index` against every far source of the block (the others
+    /// count zero): its double layer into the node-major scratch, its closed-surface sum, and
+    /// its single layer per target into the chunk's columns from `column` on. The kernel is
+    /// evaluated for all sources of a point in one loop, which the compiler vectorizes and
+    /// pipelines (sqrt and division dominate).
+    fn add_far(&self, scratch: &mut Scratch, index: usize, rows: usize, column: usize) {
+        let disc = self.disc;
+        let e = &disc.elements[index];
+        let far = &disc.far[index];
+        let count = self.images.len() * rows;
+        let [sx, sy, sz] = &scratch.source;
+        let (sx, sy, sz) = (&sx[..count], &sy[..count], &sz[..count]);
+        let is_far = &scratch.far[..count];
+        for p in 0..4 {
+            let x = [far.x[0][p], far.x[1][p], far.x[2][p]];
+            let normal = [far.normal[0][p], far.normal[1][p], far.normal[2][p]];
+            let g = &mut scratch.g[p][..count];
+            let dg = &mut scratch.dg[p][..count];
+            // Every source, near or not (straight-line code the compiler vectorizes); the near
+            // ones are zeroed below.
+            for s in 0..count {
+                (g[s], dg[s]) = free_space([x[0] - sx[s], x[1] - sy[s], x[2] - sz[s]], normal);
+            }
+            for s in 0..count {
+                if !is_far[s] {
+                    (g[s], dg[s]) = (0.0, 0.0);
+                }
+            }
+        }
+        let [g0, g1, g2, g3] = &scratch.g;
+        let g = [&g0[..count], &g1[..count], &g2[..count], &g3[..count]];
+        let [d0, d1, d2, d3] = &scratch.dg;
+        let (d0, d1, d2, d3) = (&d0[..count], &d1[..count], &d2[..count], &d3[..count]);
+        // The closed-surface sums (σ = +1), image by image as the sources are ordered.
+        let closed = &mut scratch.closed[..rows];
+        for k in 0..self.images.len() {
+            let at = k * rows;
+            let (d0, d1) = (&d0[at..at + rows], &d1[at..at + rows]);
+            let (d2, d3) = (&d2[at..at + rows], &d3[at..at + rows]);
+            for r in 0..rows {
+                closed[r] += d0[r] + d1[r] + d2[r] + d3[r];
+            }
+        }
+        // The double layer at each corner: Σ_p N_a(p) ∂G0/∂n(p), times σ, per row and group.
+        let shape = &disc.far_shape;
+        let stride = scratch.stride;
+        for (a, &node) in e.nodes.iter().enumerate() {
+            let n = [shape[0][a], shape[1][a], shape[2][a], shape[3][a]];
+            let out = &mut scratch.double_layer[node * stride..(node + 1) * stride];
+            for (k, (group, image)) in self.images.iter().enumerate() {
+                let sign = image.sign;
+                let at = k * rows;
+                let (d0, d1) = (&d0[at..at + rows], &d1[at..at + rows]);
+                let (d2, d3) = (&d2[at..at + rows], &d3[at..at + rows]);
+                let out = &mut out[group * ROW_BLOCK..group * ROW_BLOCK + rows];
+                for r in 0..rows {
+                    out[r] += sign * (n[0] * d0[r] + n[1] * d1[r] + n[2] * d2[r] + n[3] * d3[r]);
+                }
+            }
+        }
+        // The single layer: per target, σ w_t G0 summed over each row's images at each point.
+        for (alpha, single) in self.alpha.iter().zip(&mut scratch.single) {
+            for (p, g) in g.iter().enumerate() {
+                let out = &mut single[column + p * ROW_BLOCK..column + p * ROW_BLOCK + rows];
+                out.fill(0.0);
+                for (k, &f) in alpha.iter().enumerate() {
+                    let values = &g[k * rows..(k + 1) * rows];
+                    for r in 0..rows {
+                        out[r] += f * values[r];
+                    }
+                }
+            }
+        }
+    }
+
+    /// b_r −= Σ_(e,p) single_(e,p) q_r(e,p) over the far 2 × 2 points of the elements of
+    /// `chunk`, for the modes r of each target: one matrix product per target.
+    fn contract_single(&self, scratch: &mut Scratch, chunk: std::ops::Range<usize>, rows: usize) {
+        let m = self.disc.modes.len();
+        let points = 4 * chunk.len();
+        let q = MatRef::from_row_major_slice(
+            &self.disc.far_q[4 * chunk.start * m..4 * chunk.end * m],
+            points,
+            m,
+        );
+        let mut rhs = MatMut::from_column_major_slice_with_stride_mut(
+            &mut scratch.rhs[..],
+            rows,
+            m,
+            ROW_BLOCK,
+        );
+        for (target, single) in self.targets.iter().zip(&scratch.single) {
+            let modes = target.modes.clone();
+            let single = MatRef::from_column_major_slice_with_stride(
+                &single[..points * ROW_BLOCK],
+                rows,
+                points,
+                ROW_BLOCK,
+            );
+            matmul(
+                rhs.as_mut().subcols_mut(modes.start, modes.len()),
+                Accum::Add,
+                single,
+                q.subcols(modes.start, modes.len()),
+                -1.0,
+                Par::Seq,
+            );
+        }
+    }
+
+    /// The sources of the block that element `index` is not far from: 4 × 4, subdivided or
+    /// singular, one row at a time, their single layer contracted per row.
+    fn add_near(&self, scratch: &mut Scratch, index: usize, first: usize, rows: usize) {
+        let disc = self.disc;
+        let e = &disc.elements[index];
+        let stride = scratch.stride;
+        let size2 = e.size * e.size;
+        let c = e.centroid;
+        for r in 0..rows {
+            let node = self.order[first + r];
+            let mut any = false;
+            for (k, (group, image)) in self.images.iter().enumerate() {
+                let s = k * rows + r;
+                if scratch.far[s] {
+                    continue;
+                }
+                any = true;
+                let y = [
+                    scratch.source[0][s],
+                    scratch.source[1][s],
+                    scratch.source[2][s],
+                ];
+                let sign = image.sign;
+                // (The element's own nodes are compared first: most elements do not hold the
+                // node, and the list of those that do is then not read.)
+                let corner = (scratch.on_node[s] && e.nodes.contains(&node))
+                    .then(|| disc.node_elements[node].iter().find(|(el, _)| *el == index))
+                    .flatten();
+                let distance2 =
+                    (y[0] - c[0]).powi(2) + (y[1] - c[1]).powi(2) + (y[2] - c[2]).powi(2);
+                let mut row = Row {
+                    double_layer: &mut scratch.double_layer,
+                    slot: group * ROW_BLOCK + r,
+                    stride,
+                    closed: &mut scratch.closed[r],
+                    moments: &mut scratch.moments,
+                    weights: &self.weights[*group],
+                };
+                match corner {
+                    Some(&(_, corner)) => singular(disc, index, corner, y, sign, &mut row),
+                    None if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 => {
+                        row.add(e.nodes, SAME_CORNERS, &disc.near[index], y, sign)
+                    }
+                    None => subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, &mut row),
+                }
+            }
+            if any {
+                contract_near(
+                    &mut scratch.rhs[r..],
+                    ROW_BLOCK,
+                    &mut scratch.moments,
+                    &disc.corner_modes[index],
+                    self.targets,
+                );
+            }
+        }
+    }
+
+    /// Forms each target's scaled rows of the block from the integrals in `scratch`: the
+    /// double layers of the groups combined with the target's weights, divided by the diagonal
+    /// c_i − H_ii.
+    fn write_rows(&self, scratch: &Scratch, block: &mut Block) -> Result<(), BemError> {
+        let (first, rows) = (block.first, block.rows);
+        let stride = scratch.stride;
+        let groups = self.weights.len();
+        for (t, target) in self.targets.iter().enumerate() {
+            let n = target.unknowns;
+            let own = rows.min(n.saturating_sub(first));
+            if own == 0 {
+                continue;
+            }
+            let weight = |g: usize| self.weights[g][t];
+            let h = |j: usize, r: usize| -> f64 {
+                let column = &scratch.double_layer[j * stride..(j + 1) * stride];
+                (0..groups)
+                    .map(|g| weight(g) * column[g * ROW_BLOCK + r])
+                    .sum()
+            };
+            let mut diagonal = [0.0; ROW_BLOCK];
+            for (r, d) in diagonal[..own].iter_mut().enumerate() {
+                let node = self.order[first + r];
+                *d = 1.0 + scratch.closed[r] - h(node, r);
+                if !(d.is_finite() && *d > 0.0) {
+                    return Err(BemError::Diagonal {
+                        node,
+                        position: self.mesh.nodes[node],
+                        diagonal: *d,
+                    });
+                }
+            }
+            let matrix = block.matrices[t].as_deref_mut().expect("rows of target");
+            let mut scale = [0.0; ROW_BLOCK];
+            for (f, d) in scale.iter_mut().zip(&diagonal[..own]) {
+                *f = -1.0 / d;
+            }
+            for (u, &j) in self.order[..n].iter().enumerate() {
+                for (r, f) in scale[..own].iter().enumerate() {
+                    matrix[r * n + u] = h(j, r) * f;
+                }
+            }
+            for r in 0..own {
+                matrix[r * n + first + r] = 1.0;
+            }
+            let m = target.modes.len();
+            let rhs = block.rhs[t].as_deref_mut().expect("rows of target");
+            // The groups' single layers were combined with the target's weights as they were
+            // integrated.
+            for (r, d) in diagonal[..own].iter().enumerate() {
+                for (k, mode) in target.modes.clone().enumerate() {
+                    rhs[r * m + k] = scratch.rhs[mode * ROW_BLOCK + r] / d;
+                }
+            }
+            let free_terms = block.free_terms[t].as_deref_mut().expect("rows of target");
+            for (r, free) in free_terms[..own].iter_mut().enumerate() {
+                *free = 1.0 + scratch.closed[r];
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The integrals of element `index` against one source `y` of sign `sign`, by the same rules as
@@ -628,12 +882,16 @@ pub(super) fn element_integrals(
             y,
             sign,
         );
-        contract_far(rhs, &mut combined, &disc.far[index], &all);
+        let m = disc.modes.len();
+        let q = &disc.far_q[4 * index * m..4 * (index + 1) * m];
+        contract_far(rhs, &mut combined, q, &all);
         return;
     }
     let mut moments = [[0.0; 12]];
     let mut row = Row {
         double_layer,
+        slot: 0,
+        stride: 1,
         closed,
         moments: &mut moments,
         weights: &[1.0],
@@ -645,7 +903,7 @@ pub(super) fn element_integrals(
         }
         None => subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, &mut row),
     }
-    contract_near(rhs, &mut moments, &disc.corner_modes[index], &all);
+    contract_near(rhs, 1, &mut moments, &disc.corner_modes[index], &all);
 }
 
 /// Adds the integrals over element `index` whose corner `corner` is the source point `y`:

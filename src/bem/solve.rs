@@ -30,10 +30,16 @@ impl Operator for Dense<'_> {
         self.n
     }
 
-    fn apply(&self, x: MatRef<f64>, out: MatMut<f64>, par: Par) {
-        // A row-major K is the column-major Kᵀ.
-        let k = MatRef::from_column_major_slice(self.matrix, self.n, self.n).transpose();
-        matmul(out, Accum::Replace, k, x, 1.0, par);
+    fn apply(&self, x: MatRef<f64>, mut out: MatMut<f64>, par: Par) {
+        // (K x)ᵀ = xᵀ Kᵀ, and a row-major K is the column-major Kᵀ: with Kᵀ on the right and
+        // a few columns in x, faer reads K where it lies. (K x itself repacked all of K, the
+        // size of the matrix, on every product: a third of the solve's time on the ship.)
+        let n = self.n;
+        let kt = MatRef::from_column_major_slice(self.matrix, n, n);
+        let xt = x.transpose().to_owned();
+        let mut yt = Mat::<f64>::zeros(x.ncols(), n);
+        matmul(yt.as_mut(), Accum::Replace, xt.as_ref(), kt, 1.0, par);
+        out.copy_from(yt.transpose());
     }
 }
 
