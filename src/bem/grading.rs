@@ -30,7 +30,8 @@
 //! give up the grading along it, repeated until the mesh is conforming. Graded: a side is split
 //! by the union of the breakpoints its panels put on it, and each panel carries them across to
 //! its opposite side, until nothing changes; the refinement thus runs on along the rows
-//! parallel to an edge (beyond its end, through triangulated faces). A triangle (n4 = n3) is
+//! parallel to an edge (beyond its end, through triangulated faces), as far as the zones of
+//! the edges (twice R) reach: a row that would leave them is not graded. A triangle (n4 = n3) is
 //! split like a quad whose side t = 1 is collapsed: its strips next to that corner are
 //! triangles.
 
@@ -68,10 +69,9 @@ pub enum Profile {
     /// distance r from the edge are about β·h·(r/R)^(1 − 1/β) wide (h the user's panel width
     /// across the edge), the finest h·(h/R)^(β−1); a side is split by the union of the
     /// breakpoints its panels put on it, carried on along the rows. β = 2 raises the order on
-    /// the barge to 1.85–1.92 and on the Wigley's lateral modes to 1.44–1.50. Not the default:
-    /// on the bundled ship it multiplies the panels by 2.5–6.8 (presumably along its rows and
-    /// through its triangulated regions) and the graded full-load hull is no longer found
-    /// mirror-symmetric (neither traced yet).
+    /// the barge to 1.85–1.92 and on the Wigley's lateral modes to 1.44–1.50. A row whose
+    /// strips would run on out of the zones of all edges gives up that grading (see
+    /// [`drop_rows_leaving_the_zone`]).
     Graded { exponent: f64, band: f64 },
 }
 
@@ -97,6 +97,10 @@ impl Profile {
 
 /// The deepest bisection of a user's panel (its finest strip 2⁻¹² of it).
 const MAX_DEPTH: usize = 12;
+
+/// How far, in zone widths R, the walks from an edge mark the panels they cross as reached (see
+/// [`drop_rows_leaving_the_zone`]); beyond R no panel is split.
+const REACH: f64 = 2.0;
 
 /// The finest strip is at least R over this wide.
 const FINEST_FRACTION_OF_BAND: f64 = 1024.0;
@@ -166,6 +170,18 @@ pub(crate) fn grade(
     grading: &EdgeGrading,
     free_surface_z: Option<f64>,
 ) -> Option<Graded> {
+    let (canonical, grade) = breakpoints(mesh, modes, grading, free_surface_z)?;
+    Some(subdivide(&canonical, modes, &grade))
+}
+
+/// The user's mesh with its triangles in canonical order and the breakpoints of each of its
+/// panels in s and t (0 and 1 included); `None` if no panel is graded.
+fn breakpoints(
+    mesh: &Mesh,
+    modes: &[DryMode],
+    grading: &EdgeGrading,
+    free_surface_z: Option<f64>,
+) -> Option<(Mesh, Vec<[Vec<f64>; 2]>)> {
     let tolerance = mesh.length_tolerance();
     let (beta, radius) = match grading.profile {
         Profile::Fixed { levels: 0 } => return None,
@@ -256,9 +272,12 @@ pub(crate) fn grade(
     // Walk away from each edge across the rows of panels, grading each by its distance from the
     // edge, until a panel needs no strips, the zone R ends or the row does (a triangle, an open
     // or shared-by-more side, another edge).
+    // reached[p][d]: a walk crossed panel p in direction d within the zone R of its edge.
+    let mut reached = vec![[false; 2]; panels.len()];
     for &(first, side) in &edges {
         let (mut p, mut k) = (first, side);
         let mut near = 0.0;
+        let mut splitting = true;
         for _ in 0..panels.len() {
             let d = [midpoint(p, (k + 2) % 4), midpoint(p, k)];
             let width = {
@@ -272,18 +291,23 @@ pub(crate) fn grade(
                 Profile::Fixed { levels } => fixed_strips(levels),
                 Profile::Graded { .. } => strips(near, width, radius, beta),
             };
-            if points.len() == 2 {
-                break;
+            // The fixed profile always splits. The graded one stops splitting at the first panel
+            // that needs no strip (the strips it wants widen away from the edge; a sliver of the
+            // user's mesh needs none), but walks on to the zone's end to mark the panels the
+            // zone reaches.
+            reached[p][across(k)] = true;
+            splitting &= points.len() > 2;
+            if splitting {
+                // Sides 3 and 0 are the panel's low ends (s = 0, t = 0).
+                let from_low = k == 3 || k == 0;
+                grade[p][across(k)].extend(
+                    points
+                        .into_iter()
+                        .map(|v| if from_low { v } else { 1.0 - v }.to_bits()),
+                );
             }
-            // Sides 3 and 0 are the panel's low ends (s = 0, t = 0).
-            let from_low = k == 3 || k == 0;
-            grade[p][across(k)].extend(
-                points
-                    .into_iter()
-                    .map(|v| if from_low { v } else { 1.0 - v }.to_bits()),
-            );
             near += width;
-            if near >= radius || matches!(grading.profile, Profile::Fixed { .. }) {
+            if near >= REACH * radius || matches!(grading.profile, Profile::Fixed { .. }) {
                 break;
             }
             let exit = (k + 2) % 4;
@@ -343,6 +367,9 @@ pub(crate) fn grade(
             }
         }
     }
+    if let Profile::Graded { .. } = grading.profile {
+        drop_rows_leaving_the_zone(panels, &sides, &reached, &mut grade, &unit);
+    }
     if grade.iter().all(|g| g.iter().all(|d| d.len() == 2)) {
         return None;
     }
@@ -350,7 +377,7 @@ pub(crate) fn grade(
         .into_iter()
         .map(|g| g.map(|d| d.into_iter().map(f64::from_bits).collect()))
         .collect();
-    Some(subdivide(mesh, modes, &grade))
+    Some((canonical, grade))
 }
 
 /// The breakpoints of [`Profile::Fixed`] from the side nearer the edge: 0, 2⁻ᴸ, …, ½, 1.
@@ -397,6 +424,53 @@ fn drop_nonconforming(
         }
         if !changed {
             break;
+        }
+    }
+}
+
+/// [`Profile::Graded`]'s end of the rows: the union closure carries a panel's breakpoints along
+/// its row (the panels joined through the sides its breakpoints split), past the end of the
+/// edge that put them there. A row that leaves the zone of every edge (a panel of it not
+/// reached by a walk in that direction) would carry the strips on along the hull (the bundled
+/// ship's keel, sharp only at the forefoot, graded along its whole length); such a row gives up
+/// that grading, all of it, as the fixed profile's rule does. A row that stays within the zones
+/// (the barge's bilges, the Wigley's keel) keeps it.
+fn drop_rows_leaving_the_zone(
+    panels: &[[usize; 4]],
+    sides: &HashMap<(usize, usize), Vec<(usize, usize)>>,
+    reached: &[[bool; 2]],
+    grade: &mut [[BTreeSet<u64>; 2]],
+    unit: &BTreeSet<u64>,
+) {
+    // Union–find over (panel, direction), 2p + d, joined across each side two panels share.
+    let mut parent: Vec<usize> = (0..2 * panels.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for users in sides.values() {
+        if let [(p, k), (q, l)] = users[..] {
+            let (a, b) = (
+                root(&mut parent, 2 * p + along(k)),
+                root(&mut parent, 2 * q + along(l)),
+            );
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let mut leaves = vec![false; parent.len()];
+    for i in 0..parent.len() {
+        let (p, d) = (i / 2, i % 2);
+        if grade[p][d].len() > 2 && !reached[p][d] {
+            let r = root(&mut parent, i);
+            leaves[r] = true;
+        }
+    }
+    for i in 0..parent.len() {
+        if leaves[root(&mut parent, i)] {
+            grade[i / 2][i % 2] = unit.clone();
         }
     }
 }
@@ -735,5 +809,48 @@ mod tests {
             count(true),
             count(false)
         );
+    }
+
+    /// The bundled ship (coarse meshes, both conditions), y-symmetric, graded by the β-graded
+    /// profile: the graded mesh is its own mirror image and `symmetry::detect` finds it so (it
+    /// did not, before its lookup took more than one node a cell: the mesh has mirror pairs
+    /// 0.1 mm apart astride the plane at the sternpost). Without the waterline, only the ends
+    /// are graded: the keel, sharp only at the forefoot, does not carry its strips along the
+    /// whole length (it did, 4 times the panels), and no panel of the parallel midbody is
+    /// split.
+    #[test]
+    fn graded_ship_stays_mirror_symmetric_and_graded_only_at_its_ends() {
+        use crate::bem::symmetry::detect;
+        use crate::example::container_ship::{self, MeshDensity, hull, loading::Condition};
+        for condition in [Condition::FullLoad, Condition::Ballast] {
+            let model = container_ship::generate(condition, MeshDensity::Coarse).expect("ship");
+            assert!(detect(&model.mesh).is_some());
+            for waterline in [true, false] {
+                let grading = EdgeGrading {
+                    profile: Profile::GRADED,
+                    waterline,
+                    ..EdgeGrading::default()
+                };
+                let graded = grade(&model.mesh, &model.modes, &grading, Some(0.0)).expect("graded");
+                assert!(detect(&graded.mesh).is_some(), "{condition:?} {waterline}");
+                if waterline {
+                    continue;
+                }
+                let midbody = |x: f64| {
+                    (hull::MIDBODY_AFT * hull::LENGTH..=hull::MIDBODY_FORWARD * hull::LENGTH)
+                        .contains(&x)
+                };
+                let in_midbody = |mesh: &Mesh| {
+                    mesh.panels
+                        .iter()
+                        .filter(|panel| panel.iter().all(|&n| midbody(mesh.nodes[n][0])))
+                        .count()
+                };
+                assert_eq!(in_midbody(&graded.mesh), in_midbody(&model.mesh));
+                let ratio = graded.mesh.panels.len() as f64 / model.mesh.panels.len() as f64;
+                // Measured 1.27 (full load) and 1.15 (ballast); 4.0 and 6.5 before.
+                assert!(ratio < 1.5, "{condition:?}: {ratio}");
+            }
+        }
     }
 }

@@ -151,26 +151,41 @@ pub(crate) fn detect(mesh: &Mesh) -> Option<Mirror> {
     if tolerance <= 0.0 || mesh.panels.len() % 2 != 0 {
         return None;
     }
-    // Nodes are looked up on a grid of cells 1000 tolerances wide; a node within a tolerance of
-    // a cell boundary may miss its mirror, which only costs the speed-up.
+    // Nodes are looked up on a grid of cells 1000 tolerances wide, each image among the nodes
+    // of its cell and the 26 around it: a node may lie near a cell's boundary, and distinct
+    // nodes may share a cell (the graded mesh has mirror pairs 0.1 mm apart astride the plane
+    // at the bundled ship's sternpost). Its mirror is the one node within a tolerance of the
+    // image; none, or two (duplicate nodes), and the mesh is not treated as symmetric.
     let cell = 1e3 * tolerance;
-    let key = |p: [f64; 3]| p.map(|c| (c / cell).round() as i64);
-    let mut by_key = HashMap::with_capacity(mesh.nodes.len());
+    let key = |p: [f64; 3]| p.map(|c| (c / cell).floor() as i64);
+    let mut by_key: HashMap<[i64; 3], Vec<usize>> = HashMap::with_capacity(mesh.nodes.len());
     for (i, &p) in mesh.nodes.iter().enumerate() {
-        if by_key.insert(key(p), i).is_some() {
-            return None;
-        }
+        by_key.entry(key(p)).or_default().push(i);
     }
     let mut node = Vec::with_capacity(mesh.nodes.len());
     for &p in &mesh.nodes {
         let image = [p[0], -p[1], p[2]];
-        let &j = by_key.get(&key(image))?;
-        let q = mesh.nodes[j];
-        let gap = (q[0] - image[0]).abs() + (q[1] - image[1]).abs() + (q[2] - image[2]).abs();
-        if gap > tolerance {
-            return None;
+        let [a, b, c] = key(image);
+        let mut found = None;
+        for da in -1..=1 {
+            for db in -1..=1 {
+                for dc in -1..=1 {
+                    for &j in by_key.get(&[a + da, b + db, c + dc]).into_iter().flatten() {
+                        let q = mesh.nodes[j];
+                        let gap = (q[0] - image[0]).abs()
+                            + (q[1] - image[1]).abs()
+                            + (q[2] - image[2]).abs();
+                        if gap <= tolerance && found.replace(j).is_some() {
+                            return None;
+                        }
+                    }
+                }
+            }
         }
-        node.push(j);
+        node.push(found?);
+    }
+    if (0..node.len()).any(|i| node[node[i]] != i) {
+        return None;
     }
     // A panel keyed by its nodes in ascending order. A triangle repeats one of its nodes, and
     // which one depends on how it was written ([a, b, c, c] or [c, a, b, b]), so it is keyed by
@@ -292,5 +307,35 @@ mod tests {
                 assert!((minus[m][k] + flip * minus[i][k]).abs() < 1e-15);
             }
         }
+    }
+
+    /// Mirror pairs closer than the lookup's cell (1000 length tolerances), astride the plane,
+    /// and a node a hair from a cell's boundary: each still finds its mirror.
+    #[test]
+    fn close_mirror_pairs_are_found() {
+        let mut mesh = bodies::floating_hemisphere(1.0, 6);
+        let tolerance = mesh.length_tolerance();
+        let (i, j) = (0..mesh.nodes.len())
+            .find_map(|i| {
+                let p = mesh.nodes[i];
+                (p[1] > 0.1).then(|| {
+                    let j = (0..mesh.nodes.len())
+                        .find(|&j| {
+                            let q = mesh.nodes[j];
+                            (q[0] - p[0]).abs() + (q[1] + p[1]).abs() + (q[2] - p[2]).abs() < 1e-12
+                        })
+                        .expect("a mirror");
+                    (i, j)
+                })
+            })
+            .expect("a node off the plane");
+        // Both moved to y = ±100 tolerances, x onto a cell boundary (1000 tolerances).
+        let x = (mesh.nodes[i][0] / (1e3 * tolerance)).round() * 1e3 * tolerance;
+        mesh.nodes[i][1] = 100.0 * tolerance;
+        mesh.nodes[j][1] = -100.0 * tolerance;
+        mesh.nodes[i][0] = x + 1e-3 * tolerance;
+        mesh.nodes[j][0] = x - 1e-3 * tolerance;
+        let mirror = detect(&mesh).expect("symmetric");
+        assert_eq!((mirror.node[i], mirror.node[j]), (j, i));
     }
 }
