@@ -1,5 +1,5 @@
 //! `wetmodes analyze MODEL [--json] [--solver S] [--tolerance T] [--vtk DIR] [--wamit PREFIX]
-//! [--no-edge-grading]`:
+//! [--edge-grading off|fixed|graded|graded=β]`:
 //! added mass, wet frequencies and wet modes of a model file, as a table or one JSON object, and
 //! optionally as VTK and WAMIT-style files.
 
@@ -32,21 +32,22 @@ fn holds_null(value: &serde_json::Value) -> bool {
     }
 }
 
-/// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model;
-/// `edge_grading` false solves on the model's panels as they are.
+/// `wetmodes analyze MODEL [--json]`: added mass, wet frequencies and wet modes of a model,
+/// the BEM graded toward sharp edges by `edge_grading` (`None`: on the model's panels as they
+/// are).
 pub fn run(
     path: &Path,
     as_json: bool,
     solver: Solver,
-    edge_grading: bool,
+    edge_grading: Option<bem::EdgeGrading>,
     outputs: &Outputs,
 ) -> anyhow::Result<()> {
     let start = Instant::now();
     let model = Model::from_file(path)?;
-    let mut options = super::progress::bem_options(solver);
-    if !edge_grading {
-        options.edge_grading = None;
-    }
+    let options = bem::Options {
+        edge_grading,
+        ..super::progress::bem_options(solver)
+    };
     let added = bem::generalized_added_mass(&model, &options)
         .with_context(|| path.display().to_string())?;
     let wet = wet::analyze_model(&model, &added.matrix)

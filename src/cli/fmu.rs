@@ -40,6 +40,10 @@ pub struct FmuArgs {
     /// the BEM. Without it, the FMU computes the added mass when it is initialized.
     #[arg(long)]
     bake: bool,
+    /// With --bake: the BEM's grading toward sharp edges (see `wetmodes analyze --help`). An FMU
+    /// that is not baked computes the added mass with the default.
+    #[arg(long, value_name = "PROFILE", requires = "bake", value_parser = super::parse_edge_grading)]
+    edge_grading: Option<super::EdgeGradingChoice>,
 }
 
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
@@ -103,7 +107,10 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
             .map_err(|_| anyhow!("{}: not UTF-8 text", args.model.display()))?;
         let model = Model::from_json(text, &args.model.display().to_string())?;
         let started = Instant::now();
-        let options = super::progress::bem_options(bem::Options::default().solver);
+        let mut options = super::progress::bem_options(bem::Options::default().solver);
+        if let Some(choice) = args.edge_grading {
+            options.edge_grading = choice.0;
+        }
         let baked = BakedAddedMass::compute(&model, &bytes, &options)?;
         let guid = packaging::bake::bake_fmu(&args.output, &baked)?;
         eprintln!(

@@ -49,10 +49,8 @@ enum Command {
         /// Also write the added mass in WAMIT's layout as PREFIX.1 and the mode names as PREFIX.modes.
         #[arg(long, value_name = "PREFIX")]
         wamit: Option<PathBuf>,
-        /// Solve on the model's panels as they are, without grading them toward sharp edges and
-        /// the waterline (docs/method.md); grading is on by default.
-        #[arg(long)]
-        no_edge_grading: bool,
+        #[command(flatten)]
+        edge_grading: EdgeGradingArgs,
     },
     /// Generate a bundled example model.
     Example {
@@ -89,6 +87,8 @@ enum Command {
         /// DIR/pictures-CONDITION/ and list them after the tables.
         #[arg(long, value_name = "DIR", conflicts_with = "fe_dir")]
         plot: Option<PathBuf>,
+        #[command(flatten)]
+        edge_grading: EdgeGradingArgs,
     },
     /// Package a model as an FMI 2.0 co-simulation FMU.
     Fmu(fmu::FmuArgs),
@@ -101,6 +101,66 @@ enum Command {
     Import(Box<import::ImportArgs>),
     /// Draw PNG pictures of a model's wet analysis: frequencies, wet mode shapes (and the paper's table for the bundled ship).
     Plot(plot::PlotArgs),
+}
+
+/// The BEM's grading toward sharp edges, as `analyze`, `paper-tables` and `fmu --bake` take it.
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub struct EdgeGradingArgs {
+    /// How the BEM grades its panels toward sharp edges and the waterline, for the solution
+    /// only (docs/method.md#sharp-edges-grading-toward-them): `off` (the model's panels as they
+    /// are), `fixed` (the panels next to an edge split at ¼ and ½, the default) or `graded`,
+    /// `graded=β` (a β-graded zone as deep as the draught, β = 2 unless given, β > 1).
+    #[arg(long, value_name = "PROFILE", default_value = "fixed", value_parser = parse_edge_grading)]
+    edge_grading: EdgeGradingChoice,
+    /// The same as `--edge-grading off`.
+    #[arg(long, conflicts_with = "edge_grading")]
+    no_edge_grading: bool,
+}
+
+/// A parsed `--edge-grading` value: `None` for `off`.
+#[derive(Clone, Copy, Debug)]
+pub struct EdgeGradingChoice(pub Option<wetmodes::bem::EdgeGrading>);
+
+pub fn parse_edge_grading(text: &str) -> Result<EdgeGradingChoice, String> {
+    use wetmodes::bem::{EdgeGrading, Profile};
+    let with = |profile| {
+        Some(EdgeGrading {
+            profile,
+            ..EdgeGrading::default()
+        })
+    };
+    let grading = match text {
+        "off" => None,
+        "fixed" => with(Profile::Fixed { levels: 2 }),
+        "graded" => with(Profile::GRADED),
+        _ => {
+            let beta = text
+                .strip_prefix("graded=")
+                .ok_or_else(|| format!("`{text}`: expected off, fixed, graded or graded=β"))?;
+            let exponent: f64 = beta
+                .parse()
+                .map_err(|_| format!("`{text}`: the exponent β `{beta}` is not a number"))?;
+            if !(exponent > 1.0 && exponent.is_finite()) {
+                return Err(format!("`{text}`: the exponent β must be above 1"));
+            }
+            with(Profile::Graded {
+                exponent,
+                band: 1.0,
+            })
+        }
+    };
+    Ok(EdgeGradingChoice(grading))
+}
+
+impl EdgeGradingArgs {
+    /// The BEM's `edge_grading` option.
+    pub fn option(&self) -> Option<wetmodes::bem::EdgeGrading> {
+        if self.no_edge_grading {
+            None
+        } else {
+            self.edge_grading.0
+        }
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -134,12 +194,12 @@ pub fn main() -> ExitCode {
             tolerance,
             vtk,
             wamit,
-            no_edge_grading,
+            edge_grading,
         } => analyze::run(
             &model,
             json,
             solver.with_tolerance(tolerance),
-            !no_edge_grading,
+            edge_grading.option(),
             &analyze::Outputs { vtk, wamit },
         ),
         Command::Example { example } => example::run(example),
@@ -152,10 +212,15 @@ pub fn main() -> ExitCode {
             structure,
             with_beam,
             plot,
+            edge_grading,
         } => match fe_dir {
-            Some(dir) => {
-                paper_tables::run_shell(mesh, &dir, fe_density.into(), condition.map(Into::into))
-            }
+            Some(dir) => paper_tables::run_shell(
+                mesh,
+                &dir,
+                fe_density.into(),
+                condition.map(Into::into),
+                edge_grading.option(),
+            ),
             None => paper_tables::run(
                 mesh,
                 flexible_only,
@@ -163,6 +228,7 @@ pub fn main() -> ExitCode {
                 with_beam,
                 condition.map(Into::into),
                 plot.as_deref(),
+                edge_grading.option(),
             ),
         },
         Command::Fmu(args) => fmu::run(&args),

@@ -33,6 +33,7 @@ pub fn run(
     with_beam: bool,
     only: Option<Condition>,
     plot: Option<&Path>,
+    edge_grading: Option<bem::EdgeGrading>,
 ) -> anyhow::Result<()> {
     let density = MeshDensity::from(mesh);
     let mut pictures = Vec::new();
@@ -50,6 +51,7 @@ pub fn run(
                     ", beam dry modes",
                     !flexible_only,
                     dir.as_deref(),
+                    edge_grading,
                 )?;
                 pictures.extend(files);
             }
@@ -73,6 +75,7 @@ pub fn run(
                     ", shell FE dry modes",
                     !flexible_only,
                     dir.as_deref(),
+                    edge_grading,
                 )?;
                 pictures.extend(files);
                 if with_beam {
@@ -83,6 +86,7 @@ pub fn run(
                         ", beam dry modes",
                         !flexible_only,
                         None,
+                        edge_grading,
                     )?;
                     let title = format!(
                         "{} condition: shell FE model beside the beam (dry Hz vs the paper's FEM, \
@@ -150,9 +154,11 @@ fn print_comparison(
     dry_modes: &str,
     rigid_body: bool,
     pictures: Option<&Path>,
+    edge_grading: Option<bem::EdgeGrading>,
 ) -> anyhow::Result<(Vec<paper::Comparison>, Vec<PathBuf>)> {
     let options = bem::Options {
         progress: Some(Arc::new(|message: &str| eprintln!("{message}"))),
+        edge_grading,
         ..bem::Options::default()
     };
     let added_mass = bem::generalized_added_mass(model, &options)
@@ -186,6 +192,7 @@ pub fn run_shell(
     dir: &Path,
     density: ShellDensity,
     only: Option<Condition>,
+    edge_grading: Option<bem::EdgeGrading>,
 ) -> anyhow::Result<()> {
     let mesh_density = MeshDensity::from(mesh);
     for condition in Condition::ALL
@@ -205,7 +212,14 @@ pub fn run_shell(
             container_ship::dry_modes::MODE_COUNT,
         )?;
         print_characters(condition, &deck, &report, &modes.source);
-        print_comparison(condition, &model, ", shell FE dry modes", true, None)?;
+        print_comparison(
+            condition,
+            &model,
+            ", shell FE dry modes",
+            true,
+            None,
+            edge_grading,
+        )?;
     }
     Ok(())
 }
