@@ -112,17 +112,24 @@ fn json_added_mass(stdout: &[u8]) -> Vec<f64> {
         .collect()
 }
 
-/// `--no-edge-grading` solves on the model's panels (the library's result with
-/// `edge_grading: None`), and the default grades the cube's edges (the library's default).
+/// `--no-edge-grading` and `--edge-grading off` solve on the model's panels (the library's
+/// result with `edge_grading: None`), the default and `--edge-grading fixed` grade the cube's
+/// edges as the library's default does, and `--edge-grading graded=3` is the library's β = 3
+/// profile; a β of 1 or less, or an unknown profile, is refused with the value named.
 #[test]
-fn no_edge_grading_solves_on_the_models_panels() {
+fn edge_grading_switch_picks_the_libraries_profile() {
     let mesh = bodies::box_barge(2.0, 2.0, 2.0, [4, 4, 4], false);
     let shape = bodies::translation_shape(&mesh, [1.0, 0.0, 0.0]);
     let model = common::model(mesh, None, vec![shape]);
     let path = std::env::temp_dir().join(format!("wetmodes-cli-{}-cube.json", std::process::id()));
     std::fs::write(&path, model.to_json()).unwrap();
-    let graded = json_added_mass(&analyze_ok(&path, &["--json"]))[0];
-    let plain = json_added_mass(&analyze_ok(&path, &["--json", "--no-edge-grading"]))[0];
+    let cli = |extra: &[&str]| {
+        let mut args = vec!["--json"];
+        args.extend(extra);
+        json_added_mass(&analyze_ok(&path, &args))[0]
+    };
+    let graded = cli(&[]);
+    let plain = cli(&["--no-edge-grading"]);
     let library = |edge_grading| {
         let options = bem::Options {
             edge_grading,
@@ -132,17 +139,49 @@ fn no_edge_grading_solves_on_the_models_panels() {
             .unwrap()
             .matrix[(0, 0)]
     };
-    let _ = std::fs::remove_file(&path);
+    let beta3 = Some(bem::EdgeGrading {
+        profile: bem::Profile::Graded {
+            exponent: 3.0,
+            band: 1.0,
+        },
+        ..bem::EdgeGrading::default()
+    });
     // The CLI and the library run the same computation: equal but for the JSON's printing,
     // which keeps every digit (serde_json writes the shortest round-trip form).
     assert_eq!(plain, library(None));
+    assert_eq!(cli(&["--edge-grading", "off"]), plain);
     assert_eq!(graded, library(bem::Options::default().edge_grading));
+    assert_eq!(cli(&["--edge-grading", "fixed"]), graded);
+    let graded3 = cli(&["--edge-grading", "graded=3"]);
+    assert_eq!(graded3, library(beta3));
     // At 96 panels the grading moves the cube's surge added mass by several per cent
-    // (tests/bem_edges.rs: −0.95 % against −0.37 % at 6 144 panels); 1e-3 is far below that.
+    // (tests/bem_edges.rs: −0.95 % against −0.37 % at 6 144 panels); 1e-3 is far below that,
+    // and the β = 3 zone differs from the fixed strips by more than that too.
     assert!(
         (graded - plain).abs() > 1e-3 * plain.abs(),
         "graded {graded}, plain {plain}"
     );
+    assert!(
+        (graded3 - graded).abs() > 1e-3 * plain.abs(),
+        "β = 3 {graded3}, fixed {graded}"
+    );
+    for (value, message) in [
+        ("graded=1", "the exponent β must be above 1"),
+        ("graded=x", "the exponent β `x` is not a number"),
+        ("smooth", "expected off, fixed, graded or graded=β"),
+    ] {
+        let output = wetmodes()
+            .args(["analyze", path.to_str().unwrap(), "--edge-grading", value])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(!output.status.success());
+        assert!(
+            stderr.contains(message) && stderr.contains(value),
+            "{stderr}"
+        );
+    }
+    let _ = std::fs::remove_file(&path);
 }
 
 /// `--solver compressed` is the library's `Solver::Compressed` with the default cross
