@@ -36,12 +36,22 @@
 //!
 //!   The bundled ship (`wetmodes example container-ship`): the fixed grading adds 784 panels to
 //!   the full-load paper mesh (11 682 for 10 898, mirror symmetry kept), 336 to the coarse
-//!   ballast one (1 370 for 1 034). β = 2 gives 27 412 (×2.5), no longer found mirror-symmetric
-//!   (why is not investigated; the full system, 4× the memory: not run), and 7 060 (×6.8,
-//!   symmetric) for the coarse ballast: presumably the union closure carrying the strips through
-//!   the triangulated regions and along every row it reaches (not traced). (Before a floor of R/2¹⁰ on the finest strip: 114 460 and 9 300, from the 1.6 mm
-//!   slivers at the sternpost.) Hence β = 2 is not the default.
+//!   ballast one (1 370 for 1 034). β = 2 first gave 27 412 (×2.5) and 7 060 (×6.8), the first
+//!   no longer found mirror-symmetric. Both traced and fixed 2026-12-17:
+//!   - symmetry::detect took one node per cell of its lookup grid (1000 length tolerances,
+//!     0.2 mm here) and gave up on a second: the graded sternpost has mirror pairs 0.11 mm apart
+//!     astride y = 0. It now searches the 27 cells about the image.
+//!   - the keel turns by 31–135° between its panels only at the forefoot (x > 164 m on the coarse
+//!     full-load mesh), where the sections close onto the centreline; the union closure carried
+//!     its strips along the keel rows over the whole length (×3.3 in the parallel midbody). A
+//!     row that leaves the zones (2R) of all edges now gives up that grading; the barge, cube and
+//!     Wigley meshes are unchanged panel for panel (k = 4, 8, 16).
 //!
+//!   After the fix (β = 2, with the waterline / without): full load paper 20 870 / 12 782
+//!   panels (×1.92 / ×1.17), ballast paper 15 134 / 8 016 (×2.25 / ×1.19), coarse full load
+//!   4 814 / 2 132, coarse ballast 4 818 / 1 194; all mirror-symmetric. What remains is the
+//!   waterline: its zone is R = the draught deep, so it covers the whole side, and each row
+//!   along the length carries the union of the strips every station wants.
 //!   Observed order (k = 4, 8, 16): off 1.31, 1.56, 1.26, 1.25; fixed 1.27, 1.18, 1.05, 1.05;
 //!   β = 2: 1.86, 1.92, 1.85, 1.85. Why the fixed grading kept the order: it refines only the
 //!   panel next to the edge, so the error moves into the uniform panels a few widths away, all

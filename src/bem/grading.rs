@@ -71,7 +71,9 @@ pub enum Profile {
     /// breakpoints its panels put on it, carried on along the rows. β = 2 raises the order on
     /// the barge to 1.85–1.92 and on the Wigley's lateral modes to 1.44–1.50. A row whose
     /// strips would run on out of the zones of all edges gives up that grading (see
-    /// [`drop_rows_leaving_the_zone`]).
+    /// [`drop_rows_leaving_the_zone`]). Not the default: on the bundled ship (paper mesh, full
+    /// load) it makes 20 870 panels of 10 898 (fixed: 11 682), 3.6 times the CPU time of the
+    /// analysis, for wet frequencies within 0.35 % of the fixed profile's (docs/method.md).
     Graded { exponent: f64, band: f64 },
 }
 
