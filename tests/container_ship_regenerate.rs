@@ -1,7 +1,8 @@
 //! The bundled shell FE data equals what the generator and ccx produce: the coarse full-load
 //! deck regenerated, solved by ccx and extracted as build/regenerate-container-ship.sh does,
 //! against the bundled fingerprint of that deck (data/fingerprint-full-load-coarse.txt: every
-//! FE mode's frequency and character, the kept modes' displacements at the named points).
+//! FE mode's frequency and character, the kept modes' displacements and rotations at the named
+//! points).
 //! Skips (with a message) when ccx is not installed; .ci/run installs it. One condition only:
 //! the coarse ccx run is ~45 s of CPU (1 thread), the ballast deck comes from the same
 //! generator.
@@ -100,7 +101,20 @@ fn coarse_full_load_regenerates_the_bundled_fingerprint() {
     };
     assert_eq!(kept(&ours), kept(&bundled));
     assert_eq!(ours.displacements.len(), bundled.displacements.len());
-    for ((ma, ua), (mb, ub)) in ours.displacements.iter().zip(&bundled.displacements) {
+    assert_eq!(ours.patch_radius, bundled.patch_radius);
+    assert_eq!(ours.points.len(), bundled.points.len());
+    for (pa, pb) in ours.points.iter().zip(&bundled.points) {
+        assert_eq!(
+            (&pa.name, pa.node, pa.patch_nodes),
+            (&pb.name, pb.node, pb.patch_nodes)
+        );
+    }
+    for (k, ((ma, ua), (mb, ub))) in ours
+        .displacements
+        .iter()
+        .zip(&bundled.displacements)
+        .enumerate()
+    {
         assert_eq!(ma, mb);
         let peak = ub.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
         // An eigenvector's sign is arbitrary: compare with the sign that fits.
@@ -116,6 +130,22 @@ fn coarse_full_load_regenerates_the_bundled_fingerprint() {
                 (sign * x - y).abs() <= DISPLACEMENT_TOLERANCE * peak,
                 "FE mode {ma}: {x} vs bundled {y} (largest {peak})"
             );
+        }
+        // The points' rotations (the spider of the .frd's displacements on each patch), with
+        // the same sign and the same relative tolerance.
+        let peak = bundled
+            .points
+            .iter()
+            .flat_map(|p| p.rotations[k])
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        for (pa, pb) in ours.points.iter().zip(&bundled.points) {
+            for (x, y) in pa.rotations[k].iter().zip(&pb.rotations[k]) {
+                assert!(
+                    (sign * x - y).abs() <= DISPLACEMENT_TOLERANCE * peak,
+                    "FE mode {ma} at {}: rotation {x} vs bundled {y} (largest {peak})",
+                    pa.name
+                );
+            }
         }
     }
 }

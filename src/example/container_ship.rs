@@ -13,6 +13,7 @@
 //! - [`shell`]: the 3-D shell FE model of the structure as a CalculiX deck.
 //! - [`shell_modes`]: the shell model's CalculiX modes as a model (characters, mapping).
 //! - [`shell_data`]: the bundled CalculiX modes of the shell model (format, reader, extraction).
+//! - [`shell_points`]: the shell model's named points' rotations from patches of nodes (spider).
 //!
 //! The bundled ship ([`Structure::Shell`], [`generate_structure`]) takes its dry modes from the
 //! shell FE model (the bundled CalculiX results mapped at run time onto the generator's deck);
@@ -34,6 +35,7 @@ pub mod rigid_body;
 pub mod shell;
 pub mod shell_data;
 pub mod shell_modes;
+pub mod shell_points;
 
 pub use loading::Condition;
 
@@ -110,6 +112,9 @@ pub enum GenerateError {
     /// The bundled shell FE data is unreadable or does not fit the generator.
     #[error("container ship shell model: {0}")]
     ShellData(shell_data::ShellDataError),
+    /// A named point's patch cannot give its rotation.
+    #[error("container ship shell model: {0}")]
+    PointRotation(crate::import::spider::SpiderError),
     /// The shell deck could not be read back (a generator defect).
     #[error("container ship shell model: the generated deck: {0}")]
     Deck(crate::import::ReadError),
@@ -201,6 +206,8 @@ pub fn bundled_shell(
         data.density.name()
     );
     let fe = crate::import::inp::parse_text(&deck.text, &name).map_err(GenerateError::Deck)?;
+    data.check_points(&fe, &deck.points)
+        .map_err(GenerateError::ShellData)?;
     Ok((deck, fe, data))
 }
 

@@ -10,6 +10,10 @@
 //! nearest FE shell element and interpolated with its shape functions) → a validated
 //! [`Model`](crate::model::Model) in SI units ([`import`]).
 //!
+//! Named points whose FE results have translations only (shells expanded into solids, solid
+//! models) can take their rotations from a patch of nodes around them ([`spider`], the
+//! least-squares rigid rotation of RBE3).
+//!
 //! Every reader error names the file, the line and what is wrong ([`ReadError`]); every import
 //! error names the item ([`ImportError`]). Nothing is dropped or fixed silently: what the import
 //! leaves out (modes below the rigid-body threshold, elements above the free surface, FE results
@@ -22,6 +26,7 @@ pub mod inp;
 pub mod mapping;
 pub mod nastran;
 pub mod punch;
+pub mod spider;
 pub mod surface;
 
 mod pipeline;

@@ -8,14 +8,18 @@
 //! characters need all nodes' displacements, which are not stored), the ids of the `OUTER`
 //! shells the panel mapping uses ([`mapping_elements`]: those the panel nodes of every
 //! [`MeshDensity`] project onto) and the displacements, at their nodes and at the named points'
-//! nodes, of the FE rigid-body modes and of the kept global modes ([`shell_modes::select`]).
-//! Displacements are written as `{:.5e}`: the six significant digits of ccx's `.frd` (`E12.5`),
-//! so a value read from the `.frd` is stored exactly.
+//! nodes, of the FE rigid-body modes and of the kept global modes ([`shell_modes::select`]),
+//! and those modes' rotations at the named points ([`shell_points`]: the spider of each point's
+//! patch, computed from all the `.frd`'s nodes when the data is extracted; storing the three
+//! numbers is 1/50 of storing the patches' displacements). Displacements are written as
+//! `{:.5e}`: the six significant digits of ccx's `.frd` (`E12.5`), so a value read from the
+//! `.frd` is stored exactly; rotations likewise.
 //!
 //! **Normalization.** ccx's `*FREQUENCY` eigenvectors are mass-normalized: φᵀMφ = 1 with M the
 //! deck's consistent mass matrix in kg (SI deck), so the stored displacements are in m per unit
 //! modal coordinate with generalized mass a_r = 1 kg·m² (dimensionless φ scaled by 1 m). The
 //! model scales them by √1000 to the beam's a_r = 1 t·m² ([`super::dry_modes::GENERALIZED_MASS`]).
+//! The rotations are in rad per unit modal coordinate, about +x, +y, +z.
 //!
 //! The text, line by line (`#` lines are comments):
 //! ```text
@@ -27,6 +31,8 @@
 //! elements <n>        then the ids, 16 to a line
 //! nodes <n>           then the ids, ascending, 16 to a line
 //! mode <number>       for each stored mode: then one line "ux uy uz" per node, in node order
+//! points <n> radius <m>   the named points' patches' radius in m, then for each point
+//! point <name> <node> <patch nodes>   then one line "rx ry rz" per stored mode, in their order
 //! end
 //! ```
 
@@ -39,12 +45,14 @@ use thiserror::Error;
 
 use super::shell::{ShellDeck, ShellDensity};
 use super::shell_modes::{self, Character, KeptMode};
+use super::shell_points;
 use super::{Condition, MeshDensity, mesh};
 use crate::import::mapping::{FeSurface, Target};
 use crate::import::{ElementKind, FeMesh, FeMode, FeModes, Location, ShellShape};
 
 /// The first line of the text: the format and its version.
-pub const HEADER: &str = "wetmodes container-ship shell modes 1";
+/// Version 2 added the points' rotations.
+pub const HEADER: &str = "wetmodes container-ship shell modes 2";
 /// The name of the text in the zip archive.
 pub const ENTRY: &str = "shell-modes.txt";
 /// The bundled archives, by condition.
@@ -103,6 +111,23 @@ pub struct ShellData {
     pub nodes: Vec<u64>,
     /// (FE mode number, displacement in m per node of [`Self::nodes`]) of the stored modes.
     pub displacements: Vec<(u32, Vec<[f64; 3]>)>,
+    /// The radius of the points' patches in m ([`shell_points::PATCH_RADIUS`] when extracted).
+    pub patch_radius: f64,
+    /// The named points' rotations.
+    pub points: Vec<PointRotations>,
+}
+
+/// A named point's rotations in the stored modes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointRotations {
+    pub name: String,
+    /// The point's node.
+    pub node: u64,
+    /// How many nodes its patch has.
+    pub patch_nodes: usize,
+    /// The rotation in rad per unit modal coordinate in each stored mode, in the order of
+    /// [`ShellData::displacements`].
+    pub rotations: Vec<[f64; 3]>,
 }
 
 /// SHA-256 of a deck's text as lower-case hex.
@@ -210,8 +235,27 @@ impl ShellData {
         nodes.extend(deck.points.iter().map(|(_, id)| *id));
         let nodes: Vec<u64> = nodes.into_iter().collect();
         let stored = stored_numbers(&listed);
+        let rotated =
+            shell_points::with_rotations(fe, &deck.points, modes).map_err(|e| e.to_string())?;
+        let mut points: Vec<PointRotations> = deck
+            .points
+            .iter()
+            .map(|(name, id)| PointRotations {
+                name: name.clone(),
+                node: *id,
+                patch_nodes: shell_points::patch_nodes(fe, *id).len(),
+                rotations: Vec::new(),
+            })
+            .collect();
         let mut displacements = Vec::new();
-        for mode in modes.modes.iter().filter(|m| stored.contains(&m.number)) {
+        for mode in rotated.modes.iter().filter(|m| stored.contains(&m.number)) {
+            let rotation = mode
+                .rotation
+                .as_ref()
+                .expect("with_rotations gives every mode's");
+            for point in &mut points {
+                point.rotations.push(rotation[&point.node]);
+            }
             let values = nodes
                 .iter()
                 .map(|id| {
@@ -231,6 +275,8 @@ impl ShellData {
             elements,
             nodes,
             displacements,
+            patch_radius: shell_points::PATCH_RADIUS,
+            points,
         })
     }
 
@@ -277,6 +323,47 @@ impl ShellData {
         Ok(())
     }
 
+    /// Checks that the data's points are the generator's: `points` ((name, node id) of the deck)
+    /// and their patches in `fe` (the deck read back) of [`shell_points::PATCH_RADIUS`].
+    pub fn check_points(
+        &self,
+        fe: &FeMesh,
+        points: &[(String, u64)],
+    ) -> Result<(), ShellDataError> {
+        let inconsistent = |what: String| ShellDataError::Inconsistent {
+            file: self.file.clone(),
+            what: format!("{what}: run build/regenerate-container-ship.sh"),
+        };
+        if self.patch_radius != shell_points::PATCH_RADIUS {
+            return Err(inconsistent(format!(
+                "the points' patches have a radius of {} m, the generator's {} m",
+                self.patch_radius,
+                shell_points::PATCH_RADIUS
+            )));
+        }
+        let stored: Vec<(&str, u64)> = self
+            .points
+            .iter()
+            .map(|p| (p.name.as_str(), p.node))
+            .collect();
+        let generated: Vec<(&str, u64)> = points.iter().map(|(n, id)| (n.as_str(), *id)).collect();
+        if stored != generated {
+            return Err(inconsistent(format!(
+                "the points (name, node) are {stored:?}, the generator's {generated:?}"
+            )));
+        }
+        for p in &self.points {
+            let nodes = shell_points::patch_nodes(fe, p.node).len();
+            if nodes != p.patch_nodes {
+                return Err(inconsistent(format!(
+                    "point {}'s patch has {} nodes, the generator's {nodes}",
+                    p.name, p.patch_nodes
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// The data reduced to the kept modes at the named points' nodes (no mapping shells, no
     /// rigid-body modes: ccx's basis of those is arbitrary): the small reference of the
     /// regeneration test. `points` are the deck's (name, node id).
@@ -296,8 +383,27 @@ impl ShellData {
             .filter(|k| k.name.is_some())
             .map(|k| k.number)
             .collect();
+        let keep: Vec<bool> = self
+            .displacements
+            .iter()
+            .map(|(m, _)| kept.contains(m))
+            .collect();
         ShellData {
             elements: Vec::new(),
+            points: self
+                .points
+                .iter()
+                .map(|p| PointRotations {
+                    rotations: p
+                        .rotations
+                        .iter()
+                        .zip(&keep)
+                        .filter(|(_, k)| **k)
+                        .map(|(r, _)| *r)
+                        .collect(),
+                    ..p.clone()
+                })
+                .collect(),
             displacements: self
                 .displacements
                 .iter()
@@ -319,8 +425,8 @@ impl ShellData {
         shell_modes::select(&listed, count)
     }
 
-    /// The stored modes as FE modes (displacements at the stored nodes only; mass-normalized,
-    /// generalized mass 1 kg·m²).
+    /// The stored modes as FE modes (displacements at the stored nodes only, rotations at the
+    /// points' nodes only; mass-normalized, generalized mass 1 kg·m²).
     pub fn fe_modes(&self) -> FeModes {
         let frequency: HashMap<u32, f64> = self
             .modes
@@ -332,12 +438,18 @@ impl ShellData {
             modes: self
                 .displacements
                 .iter()
-                .map(|(number, u)| FeMode {
+                .enumerate()
+                .map(|(k, (number, u))| FeMode {
                     number: *number,
                     frequency_hz: frequency[number],
                     generalized_mass: 1.0,
                     displacement: self.nodes.iter().copied().zip(u.iter().copied()).collect(),
-                    rotation: None,
+                    rotation: Some(
+                        self.points
+                            .iter()
+                            .map(|p| (p.node, p.rotations[k]))
+                            .collect(),
+                    ),
                     at: Location {
                         file: self.file.clone(),
                         line: 0,
@@ -390,6 +502,23 @@ impl ShellData {
             let _ = writeln!(s, "mode {number}");
             for d in u {
                 let _ = writeln!(s, "{:.5e} {:.5e} {:.5e}", d[0], d[1], d[2]);
+            }
+        }
+        let _ = writeln!(
+            s,
+            "# the named points' rotations (rad, about x, y, z) in the stored modes, in their \
+             order: the spider of the nodes within the radius (m)"
+        );
+        let _ = writeln!(
+            s,
+            "points {} radius {}",
+            self.points.len(),
+            self.patch_radius
+        );
+        for p in &self.points {
+            let _ = writeln!(s, "point {} {} {}", p.name, p.node, p.patch_nodes);
+            for r in &p.rotations {
+                let _ = writeln!(s, "{:.5e} {:.5e} {:.5e}", r[0], r[1], r[2]);
             }
         }
         let _ = writeln!(s, "end");
@@ -548,10 +677,10 @@ impl ShellData {
         let elements = id_list("elements")?;
         let nodes = id_list("nodes")?;
         let mut displacements = Vec::new();
-        loop {
-            let (n, line) = next("\"end\"")?;
-            if line == "end" {
-                break;
+        let (points_line, points_header) = loop {
+            let (n, line) = next("the points")?;
+            if line.starts_with("points ") {
+                break (n, line);
             }
             let mode: u32 = keyed((n, line), "mode")?
                 .parse()
@@ -580,6 +709,69 @@ impl ShellData {
                 ]);
             }
             displacements.push((mode, u));
+        };
+        let w: Vec<&str> = points_header.split_whitespace().collect();
+        let (point_count, patch_radius) = match w[..] {
+            ["points", count, "radius", radius] => (
+                count.parse::<usize>().map_err(|_| {
+                    error(points_line, format!("points: \"{count}\" is not a count"))
+                })?,
+                number(points_line, radius, "the patch radius")?,
+            ),
+            _ => {
+                return Err(error(
+                    points_line,
+                    format!("expected \"points <n> radius <m>\", found \"{points_header}\""),
+                ));
+            }
+        };
+        let mut points = Vec::with_capacity(point_count);
+        for k in 0..point_count {
+            let (n, line) = next(&format!("point {} of {point_count}", k + 1))?;
+            let w: Vec<&str> = line.split_whitespace().collect();
+            let (name, node, patch_nodes) = match w[..] {
+                ["point", name, node, patch] => (
+                    name.to_string(),
+                    node.parse::<u64>()
+                        .map_err(|_| error(n, format!("\"{node}\" is not a node id")))?,
+                    patch
+                        .parse::<usize>()
+                        .map_err(|_| error(n, format!("\"{patch}\" is not a node count")))?,
+                ),
+                _ => {
+                    return Err(error(
+                        n,
+                        format!("expected \"point <name> <node> <patch nodes>\", found \"{line}\""),
+                    ));
+                }
+            };
+            let mut rotations = Vec::with_capacity(displacements.len());
+            for (mode, _) in &displacements {
+                let (n, line) = next(&format!("point {name}'s rotation in mode {mode}"))?;
+                let w: Vec<&str> = line.split_whitespace().collect();
+                if w.len() != 3 {
+                    return Err(error(
+                        n,
+                        format!("point {name}, mode {mode}: 3 components, found \"{line}\""),
+                    ));
+                }
+                let what = format!("point {name}'s rotation in mode {mode}");
+                rotations.push([
+                    number(n, w[0], &what)?,
+                    number(n, w[1], &what)?,
+                    number(n, w[2], &what)?,
+                ]);
+            }
+            points.push(PointRotations {
+                name,
+                node,
+                patch_nodes,
+                rotations,
+            });
+        }
+        let (n, line) = next("\"end\"")?;
+        if line != "end" {
+            return Err(error(n, format!("expected \"end\", found \"{line}\"")));
         }
         if let Some((n, line)) = lines.next() {
             return Err(error(n, format!("text after \"end\": \"{line}\"")));
@@ -593,6 +785,8 @@ impl ShellData {
             elements,
             nodes,
             displacements,
+            patch_radius,
+            points,
         };
         // Every kept mode must be stored.
         for kept in data.report(super::dry_modes::MODE_COUNT) {
@@ -656,6 +850,13 @@ mod tests {
                 (1, vec![[1e-3, -2e-3, 3.5e-4]; 3]),
                 (2, vec![[1.23456e-3, 0.0, -9.87654e-5]; 3]),
             ],
+            patch_radius: 5.0,
+            points: vec![PointRotations {
+                name: "bow".into(),
+                node: 5,
+                patch_nodes: 3,
+                rotations: vec![[1e-5, -2.5e-6, 0.0], [3.14159e-4, 0.0, -2.71828e-5]],
+            }],
         }
     }
 
@@ -677,6 +878,31 @@ mod tests {
             (text.replace("1.23450e0", "fast"), 8, "frequency"),
             (text.replace("\nend\n", "\n"), 0, "ends before"),
             (text.replace("3 7", "7 3"), 10, "not ascending"),
+            (
+                text.replace(HEADER, "wetmodes container-ship shell modes 1"),
+                1,
+                "expected \"wetmodes container-ship shell modes 2\"",
+            ),
+            (
+                text.replace("radius 5", "radius five"),
+                0,
+                "the patch radius",
+            ),
+            (
+                text.replace("point bow 5 3", "point bow 5"),
+                0,
+                "expected \"point <name> <node> <patch nodes>\"",
+            ),
+            (
+                text.replace("3.14159e-4", "nan"),
+                0,
+                "point bow's rotation in mode 2",
+            ),
+            (
+                text.replace(" -2.71828e-5\n", "\n"),
+                0,
+                "point bow, mode 2: 3 components",
+            ),
             (
                 text.replace("mode 2", "mode 9"),
                 0,

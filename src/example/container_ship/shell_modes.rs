@@ -213,7 +213,7 @@ pub fn select(listed: &[(u32, f64, Character)], count: usize) -> Vec<KeptMode> {
 
 /// The model of the container ship in `condition` from the shell FE modes: the wetted surface
 /// of `density`, the lowest `count` global flexible FE modes (fewer if the FE results hold
-/// fewer) mapped onto it (scaled to a_r = 1 t·m² like the beam's), the named points, then the
+/// fewer) mapped onto it (scaled to a_r = 1 t·m² like the beam's), the named points (their rotations by [`super::shell_points`]), then the
 /// six rigid-body modes of the deck's mass properties with hydrostatic restoring. Returns the
 /// model and what was done with every FE mode.
 pub fn model(
@@ -232,7 +232,8 @@ pub fn model(
         .collect();
     let report = select(&listed, count);
     let outer = super::shell_data::outer_shells(fe, None).map_err(GenerateError::ShellMass)?;
-    let model = mapped(condition, density, deck, fe, &outer, modes, &report, true)?;
+    let modes = super::shell_points::with_rotations(fe, &deck.points, modes)?;
+    let model = mapped(condition, density, deck, fe, &outer, &modes, &report, true)?;
     Ok((model, report))
 }
 
@@ -244,8 +245,9 @@ pub fn model(
 ///
 /// The FE modes are mass-normalized (φᵀMφ = 1 kg·m² in the SI deck); the shapes and the
 /// points' displacements are scaled by √1000 to a_r = 1 t·m²
-/// ([`super::dry_modes::GENERALIZED_MASS`]). The points have no rotations (the deck's S4
-/// results are written without them).
+/// ([`super::dry_modes::GENERALIZED_MASS`]), and so are the points' rotations, which `modes`
+/// must have at the points' nodes ([`super::shell_points::with_rotations`]: the deck's S4
+/// results have none).
 #[allow(clippy::too_many_arguments)]
 pub fn mapped(
     condition: Condition,
@@ -319,11 +321,23 @@ pub fn mapped(
                 .iter()
                 .map(|(mode, _)| displacement(mode, *id).map(|u| u.map(|x| x * scale)))
                 .collect::<Result<_, _>>()?;
+            let rotation = kept
+                .iter()
+                .map(|(mode, _)| {
+                    let theta = mode.rotation.as_ref().and_then(|r| r.get(id));
+                    theta.map(|t| t.map(|x| x * scale)).ok_or_else(|| {
+                        GenerateError::ShellMass(format!(
+                            "{}: FE mode {} has no rotation at node {id} (point {name})",
+                            modes.source, mode.number
+                        ))
+                    })
+                })
+                .collect::<Result<_, _>>()?;
             Ok(Point {
                 name: name.clone(),
                 position,
                 shape,
-                rotation: None,
+                rotation: Some(rotation),
             })
         })
         .collect::<Result<Vec<_>, GenerateError>>()?;
