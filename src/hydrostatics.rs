@@ -271,6 +271,57 @@ pub fn generalized_restoring(model: &Model) -> Result<DMatrix<f64>, Hydrostatics
     }
 }
 
+/// The smallest eigenvalue, relative to the largest, of the mass-normalized restoring of the
+/// rigid-body modes that [`unrestored_rigid_body_modes`] counts as restoring; below it an
+/// eigenvalue is round-off (measured ≤ 1e-15 relative on the bundled ship).
+pub const UNRESTORED_TOLERANCE: f64 = 1e-12;
+
+/// The rigid-body motions of `model` without hydrostatic restoring, named by the rigid-body dry
+/// modes (frequency 0) that make them up: the null space N of the restoring of the rigid-body
+/// modes per unit generalized mass, a_r^(−½) C_rs a_s^(−½) (eigenvalues within
+/// [`UNRESTORED_TOLERANCE`] of the largest are zero), and, for each of its dim N dimensions, the
+/// dry mode with the largest share P_rr of its unit motion inside N (P the projector on N; the
+/// shares add up to dim N, 1 for a mode wholly without restoring), as (mode index, share) in
+/// the modes' order. N does not depend on a basis, so neither does the list (the zero-frequency
+/// wet modes do: any basis of their degenerate space is as good). For a floating ship: surge,
+/// sway and yaw, the last less than 1 when the principal axes of inertia are tilted (its yaw
+/// axis is then not vertical and pitches a little). All of them without restoring at all.
+pub fn unrestored_rigid_body_modes(model: &Model) -> Result<Vec<(usize, f64)>, HydrostaticsError> {
+    let restoring = generalized_restoring(model)?;
+    let rigid: Vec<usize> = (0..model.modes.len())
+        .filter(|&r| model.modes[r].frequency_hz == 0.0)
+        .collect();
+    let n = rigid.len();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let scale: Vec<f64> = rigid
+        .iter()
+        .map(|&r| model.modes[r].generalized_mass.sqrt().recip())
+        .collect();
+    let block = DMatrix::from_fn(n, n, |i, j| {
+        scale[i] * restoring[(rigid[i], rigid[j])] * scale[j]
+    });
+    let eigen = block.symmetric_eigen();
+    let largest = eigen.eigenvalues.amax();
+    let null: Vec<usize> = (0..n)
+        .filter(|&k| eigen.eigenvalues[k].abs() <= UNRESTORED_TOLERANCE * largest)
+        .collect();
+    let share = |i: usize| -> f64 {
+        null.iter()
+            .map(|&k| eigen.eigenvectors[(i, k)].powi(2))
+            .sum()
+    };
+    let mut by_share: Vec<(usize, f64)> = (0..n).map(|i| (i, share(i))).collect();
+    by_share.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut named: Vec<(usize, f64)> = by_share[..null.len()]
+        .iter()
+        .map(|&(i, s)| (rigid[i], s))
+        .collect();
+    named.sort_by_key(|&(r, _)| r);
+    Ok(named)
+}
+
 /// The weight must be the buoyancy within [`EQUILIBRIUM_TOLERANCE`].
 fn check_equilibrium(
     surface: &SurfaceHydrostatics,

@@ -368,6 +368,43 @@ fn paper_table_with_a_synthetic_added_mass() {
     assert_eq!(table.lines().count(), 3 + 5);
 }
 
+/// The text table's columns line up whatever the names' lengths: with one of the model's mode
+/// names made 60 characters long, every separator `|` of the header and the rows is at the same
+/// place, and the long name is printed whole.
+#[test]
+fn the_paper_table_lines_up_with_long_mode_names() {
+    let condition = Condition::FullLoad;
+    let model = generate(condition, MeshDensity::Coarse).unwrap();
+    let a = model.generalized_masses();
+    let added = DMatrix::from_fn(
+        a.len(),
+        a.len(),
+        |i, j| if i == j { 0.3 * a[i] } else { 0.0 },
+    );
+    let analysis = wet::analyze(&a, &model.generalized_stiffnesses(), &added).unwrap();
+    let mut rows = paper::compare(condition, &model, &analysis).unwrap();
+    let long = "1st horizontal bending & torsion, 62 % twist, FE mode 17 (x)";
+    assert!(long.chars().count() > 36);
+    rows[2].name = long.to_string();
+    let table = paper::format_table("full load", &rows);
+    let bars = |line: &str| -> Vec<usize> {
+        line.chars()
+            .enumerate()
+            .filter(|(_, c)| *c == '|')
+            .map(|(i, _)| i)
+            .collect()
+    };
+    let lines: Vec<&str> = table.lines().skip(2).collect();
+    assert_eq!(lines.len(), 1 + 5);
+    let header = bars(lines[0]);
+    assert_eq!(header.len(), 2);
+    for line in &lines {
+        assert_eq!(bars(line), header, "{table}");
+        assert_eq!(line.chars().count(), lines[0].chars().count(), "{table}");
+    }
+    assert!(table.contains(long));
+}
+
 /// The character of the paper's modes (Tables 3–4 labels), by the strain energy of our beam: the
 /// lowest flexible mode of both conditions is the 1st torsion (more than 60 % of its strain
 /// energy in St Venant and warping torsion), the "Bend.&Tors." mode is genuinely coupled (at

@@ -82,3 +82,57 @@ fn floating_ship_model_has_rigid_modes_from_its_mass() {
         }
     }
 }
+
+/// The paper tables' "no restoring" line names the dry rigid-body modes without hydrostatic
+/// restoring, read from the restoring matrix: surge, sway and yaw, each once. Before, it named
+/// each zero-frequency wet mode by its dominant dry mode, arbitrary inside their degenerate
+/// null space (it printed "surge, surge, yaw"); here the added mass couples sway and yaw
+/// strongly, so that the null space's basis mixes them.
+#[test]
+fn the_rigid_body_list_names_the_modes_without_restoring() {
+    use nalgebra::DMatrix;
+    use wetmodes::example::container_ship::paper;
+    for condition in Condition::ALL {
+        let model = container_ship::generate_floating(condition, MeshDensity::Coarse).unwrap();
+        let unrestored = wetmodes::hydrostatics::unrestored_rigid_body_modes(&model).unwrap();
+        let names: Vec<&str> = unrestored
+            .iter()
+            .map(|&(r, _)| model.modes[r].name.as_str())
+            .collect();
+        assert_eq!(names, ["surge", "sway", "yaw"], "{}", condition.name());
+        // Surge and sway wholly without restoring (to round-off); yaw about the principal axis,
+        // tilted from the vertical by the inertia's I_xz, nearly.
+        eprintln!("{}: shares {unrestored:?}", condition.name());
+        assert!(
+            unrestored[..2]
+                .iter()
+                .all(|&(_, s)| (s - 1.0).abs() < 1e-12)
+        );
+        assert!(unrestored[2].1 > 0.99 && unrestored[2].1 <= 1.0 + 1e-12);
+        // A synthetic added mass: 0.4 a on the diagonal, sway–yaw coupled at 0.9 of the
+        // geometric mean (positive definite).
+        let a = model.generalized_masses();
+        let m = a.len();
+        let (sway, yaw) = (unrestored[1].0, unrestored[2].0);
+        let mut added = DMatrix::from_fn(m, m, |i, j| if i == j { 0.4 * a[i] } else { 0.0 });
+        let c = 0.9 * 0.4 * (a[sway] * a[yaw]).sqrt();
+        added[(sway, yaw)] = c;
+        added[(yaw, sway)] = c;
+        let analysis = wetmodes::wet::analyze_model(&model, &added).unwrap();
+        let text = paper::format_rigid_body(&model, &analysis, &unrestored);
+        let line = text
+            .lines()
+            .find(|l| l.contains("no restoring"))
+            .unwrap_or_else(|| panic!("{text}"));
+        let yaw_share = unrestored[2].1;
+        let yaw_name = if yaw_share < 0.9995 {
+            format!("yaw ({:.1} %)", 100.0 * yaw_share)
+        } else {
+            "yaw".to_string()
+        };
+        assert_eq!(
+            line,
+            format!("  no restoring: surge, sway, {yaw_name} (3 wet modes of frequency 0)")
+        );
+    }
+}

@@ -169,7 +169,12 @@ fn print_comparison(
     );
     println!("{}", paper::format_table(&title, &rows));
     if rigid_body {
-        println!("{}", paper::format_rigid_body(model, &analysis));
+        let unrestored = wetmodes::hydrostatics::unrestored_rigid_body_modes(model)
+            .with_context(|| format!("{}: hydrostatic restoring", model.name))?;
+        println!(
+            "{}",
+            paper::format_rigid_body(model, &analysis, &unrestored)
+        );
     }
     let files = match pictures {
         Some(dir) => super::plot::draw(dir, model, &analysis, super::plot::MODES)?,

@@ -154,10 +154,20 @@ pub fn compare(
 }
 
 /// The comparison as a text table: our dry and wet frequencies beside the paper's columns, the
-/// differences in percent and the wet/dry ratios.
+/// differences in percent and the wet/dry ratios. The columns line up whatever the names' lengths
+/// (the label and name columns are as wide as their longest entry).
 pub fn format_table(title: &str, rows: &[Comparison]) -> String {
     let percent = |ours: f64, theirs: f64| format!("{:+.1}", 100.0 * (ours / theirs - 1.0));
     let hz = |f: Option<f64>| f.map_or("-".to_string(), |f| format!("{f:.3}"));
+    let width = |header: &str, entries: &mut dyn Iterator<Item = &str>| {
+        entries
+            .map(|e| e.chars().count())
+            .chain([header.chars().count()])
+            .max()
+            .unwrap_or(0)
+    };
+    let label = width("paper mode", &mut rows.iter().map(|r| r.paper.label));
+    let name = width("our dry mode", &mut rows.iter().map(|r| r.name.as_str()));
     let mut out = String::new();
     let _ = writeln!(out, "{title}");
     let _ = writeln!(
@@ -167,7 +177,7 @@ pub fn format_table(title: &str, rows: &[Comparison]) -> String {
     );
     let _ = writeln!(
         out,
-        "{:<12} {:<36} {:>7} {:>7} {:>6} | {:>7} {:>7} {:>7} {:>7} {:>7} | {:>6} {:>6}",
+        "{:<label$} {:<name$} {:>7} {:>7} {:>6} | {:>7} {:>7} {:>7} {:>7} {:>7} | {:>6} {:>6}",
         "paper mode",
         "our dry mode",
         "FEM dry",
@@ -193,7 +203,8 @@ pub fn format_table(title: &str, rows: &[Comparison]) -> String {
         };
         let _ = writeln!(
             out,
-            "{:<12} {:<36} {:>7.3} {:>7.3} {:>6} | {:>7} {:>7.3} {:>7} {:>7} {:>7} | {:>6} {:>6.3}",
+            "{:<label$} {:<name$} {:>7.3} {:>7.3} {:>6} | {:>7} {:>7.3} {:>7} {:>7} {:>7} | {:>6} \
+             {:>6.3}",
             p.label,
             r.name,
             p.in_vacuo_fem_hz,
@@ -247,26 +258,24 @@ pub fn format_beside(title: &str, shell: &[Comparison], beam: &[Comparison]) -> 
 }
 
 /// The rigid-body dominated wet modes of a floating model (more than half of their motion in
-/// the rigid-body dry modes) as text lines: frequency, period and dominant dry mode; zero-
-/// frequency modes (surge, sway, yaw without restoring) are listed by name only, in the dry
-/// modes' order (their wet modes share the eigenvalue 0, so the eigensolver's order among them
-/// is round-off).
-pub fn format_rigid_body(model: &Model, wet: &WetAnalysis) -> String {
+/// the rigid-body dry modes) as text lines: frequency, period and the two largest dry modes in
+/// it. The zero-frequency wet modes are not named one by one (they share the eigenvalue 0, so
+/// any basis of their space is as good, and naming each by its dominant dry mode could name one
+/// twice); instead the line "no restoring" names the rigid-body motions without hydrostatic
+/// restoring by their dry modes `unrestored` ((mode, share of it without restoring) from
+/// [`crate::hydrostatics::unrestored_rigid_body_modes`]: surge, sway and yaw for a floating
+/// ship; a share below 99.95 % is printed), with the number of zero-frequency wet modes.
+pub fn format_rigid_body(model: &Model, wet: &WetAnalysis, unrestored: &[(usize, f64)]) -> String {
     let masses = model.generalized_masses();
     let shares = crate::wet::rigid_body_shares(&masses, &model.rigid_body_modes(), wet);
     let mut out = String::new();
-    let mut free = Vec::new();
     let _ = writeln!(
         out,
         "rigid-body wet modes (hydrostatic restoring; the wet mode's share in rigid-body motion):"
     );
     for (j, &share) in shares.iter().enumerate() {
-        if share <= 0.5 {
-            continue;
-        }
         let f = wet.frequencies_hz[j];
-        if f == 0.0 {
-            free.push(wet.dominant[j].dry_mode);
+        if share <= 0.5 || f == 0.0 {
             continue;
         }
         // The two largest contributions, to show heave–pitch coupling.
@@ -286,10 +295,24 @@ pub fn format_rigid_body(model: &Model, wet: &WetAnalysis) -> String {
             100.0 * share
         );
     }
-    if !free.is_empty() {
-        free.sort_unstable();
-        let names: Vec<&str> = free.iter().map(|&r| model.modes[r].name.as_str()).collect();
-        let _ = writeln!(out, "  no restoring: {}", names.join(", "));
+    if !unrestored.is_empty() {
+        let names: Vec<String> = unrestored
+            .iter()
+            .map(|&(r, share)| {
+                let name = &model.modes[r].name;
+                if share < 0.9995 {
+                    format!("{name} ({:.1} %)", 100.0 * share)
+                } else {
+                    name.clone()
+                }
+            })
+            .collect();
+        let free = wet.frequencies_hz.iter().filter(|&&f| f == 0.0).count();
+        let _ = writeln!(
+            out,
+            "  no restoring: {} ({free} wet modes of frequency 0)",
+            names.join(", ")
+        );
     }
     out
 }
