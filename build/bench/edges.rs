@@ -31,6 +31,11 @@
 //!   k=16 fixed 16896  20112 / 20361        47           –        −0.14 %  −0.41 %  −0.95 %  −1.02 %
 //!   k=16 β=2  16896   32896 / 33177       182         4194      −0.053 % −0.17 %  −0.31 %  −0.33 %
 //!   (k = 16, β = 2: 86 s of CPU for the whole run, 278 s wall under load 13.)
+//!   β = 3 (2026-12-17, load ≈ 14; k = 4 and 8 together 44.3 s of CPU): k = 4 3 104 BEM panels,
+//!   peak 54 MB: −0.60 %, −2.01 %, −3.04 %, −3.22 %; k = 8 12 096 panels, peak 593 MB:
+//!   −0.16 %, −0.54 %, −0.84 %, −0.90 %. The error falls by 3.6–3.75 from k = 4 to 8 (an
+//!   apparent order of 1.85–1.91 against the β = 2 limits; no k = 16, 40 660 panels): at k = 8
+//!   it is 0.76–0.85 of β = 2's at 1.42 times its panels.
 //!   At k = 8 again under a lighter load (≈ 4): assembly / peak memory off 1.23 s / 90 MB,
 //!   fixed 2.29 s / 168 MB (×1.9 / ×1.9), β = 2 4.93 s / 313 MB (×4.0 / ×3.5).
 //!
