@@ -37,7 +37,7 @@ pub enum Example {
         structure: StructureArg,
     },
     /// The container ship's structure as a CalculiX shell FE deck (.inp) for a loading
-    /// condition: free-free *FREQUENCY, masses as non-structural mass in the shells' density.
+    /// condition: free-free *FREQUENCY, masses as *MASS elements.
     ContainerShipDeck {
         /// The loading condition.
         #[arg(long, value_enum)]
@@ -205,13 +205,13 @@ fn container_ship_deck(
         .with_context(|| format!("{}: cannot write the deck", output.display()))?;
     let p = &deck.mass_properties;
     eprintln!(
-        "wrote {}: {} nodes, {} S4 shells, steel {:.1} t, carried mass {:.1} t, total {:.1} t; G at \
+        "wrote {}: {} nodes, {} S4 shells, steel {:.1} t, *MASS {:.1} t, total {:.1} t; G at \
          x {:.2} m, z {:.3} m (KG {:.3} m); points {}",
         output.display(),
         deck.nodes,
         deck.shells,
         deck.steel_mass / 1000.0,
-        deck.nonstructural_mass / 1000.0,
+        deck.point_mass / 1000.0,
         p.mass / 1000.0,
         p.centre_of_gravity[0],
         p.centre_of_gravity[2],

@@ -1,6 +1,6 @@
 //! The container ship as a 3-D shell FE model: a deterministic CalculiX (Abaqus dialect) input
-//! deck of S4 shells with the ship's structure, the loading condition's masses as non-structural
-//! mass in the density of the shells that carry them, and a free–free `*FREQUENCY` step.
+//! deck of S4 shells with the ship's structure, the loading condition's masses as `*MASS`
+//! point elements, and a free–free `*FREQUENCY` step.
 //!
 //! The structure is one structured grid on the existing hull form ([`super::hull`]): at every
 //! station x the section grid has columns i = −8…8 (fractions [`COLUMNS`] of the half-breadth at
@@ -29,14 +29,8 @@
 //! station spacing. The values are those of a ~2 000–2 500 TEU open-deck container ship of
 //! 171 m (see the tables' sources). Steel E = 206 GPa, ν = 0.3, 7 850 kg/m³.
 //!
-//! Masses: the shells' steel, plus per lightweight and deadweight item of [`super::loading`] a
-//! uniform mass per unit area over the longitudinal shells of its region ([`Region`]) within its
-//! length, added to their density (one material per member and set of items carried). Not
-//! `*MASS` point elements: ccx 2.20 expands S4 shells into bricks and joins the shells that meet
-//! at a node with a knot (a rigid body of nonlinear MPCs; 9 363 of the 12 962 nodes of the
-//! 1.6 m deck), and with `*MASS` elements on those nodes its mass matrix came out indefinite at
-//! full density (30 eigenvalues at the shift, U^T·M·U of both signs); the same deck without them,
-//! or with their mass in the density, solves (docs/container-ship.md). The hull steel
+//! Masses: the shells' steel, plus per lightweight and deadweight item of [`super::loading`] an
+//! equal `*MASS` at every node of its region ([`Region`]) within its length. The hull steel
 //! items carry the steel that the equivalent plates do not (brackets, welds, outfit steel):
 //! their mass less the shells' steel in their length. Cargo sits on the hold's boundary (the
 //! inner bottom and the inner sides up to the deck, [`Region::Hold`]); the paper put it on the
@@ -266,7 +260,7 @@ impl Member {
 pub enum ShellDensity {
     /// Stations about 4 m apart: for the regeneration test.
     Coarse,
-    /// Stations about 1.5 m apart (~21 000 shells): the bundled model.
+    /// Stations about 1.6 m apart (~20 000 shells): the bundled model.
     Full,
 }
 
@@ -283,14 +277,12 @@ impl ShellDensity {
     pub fn station_spacing(self) -> f64 {
         match self {
             ShellDensity::Coarse => 4.0,
-            ShellDensity::Full => 1.5,
+            ShellDensity::Full => 1.6,
         }
     }
 }
 
-/// Where an item's mass is placed, within its length: the longitudinal shells all of whose grid
-/// nodes are in the region's part of the section (the coaming tops count only for
-/// [`Region::All`]), each carrying the same mass per unit area.
+/// Where an item's mass is placed, within its length.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Region {
     /// Every node of the structure (hull steel not in the plates, other weights).
@@ -366,9 +358,8 @@ pub struct ShellDeck {
     pub members: BTreeMap<Member, usize>,
     /// Steel mass of the shells in kg.
     pub steel_mass: f64,
-    /// The non-structural mass in kg: the mass items of [`super::loading`] (less the shells'
-    /// steel for the hull steel items) carried in the shells' density.
-    pub nonstructural_mass: f64,
+    /// Sum of the `*MASS` elements in kg.
+    pub point_mass: f64,
     /// Mass properties of the whole (shells as their nodal lumped mass, point masses).
     pub mass_properties: MassProperties,
     /// (name, node id) of the named points.
@@ -636,9 +627,11 @@ pub fn deck(condition: Condition, density: ShellDensity) -> Result<ShellDeck, Ge
     // Only the nodes of some shell are written (the grid's nodes inside the holds belong to
     // the bulkheads' stations only), numbered 1… in grid order.
     let mut ids = vec![0u64; b.nodes.len()];
-    for (_, q) in &b.elements {
+    let mut longitudinal = vec![false; b.nodes.len()];
+    for (m, q) in &b.elements {
         for &n in q {
             ids[n] = 1;
+            longitudinal[n] |= !m.is_transverse();
         }
     }
     let mut next = 0;
@@ -648,49 +641,12 @@ pub fn deck(condition: Condition, density: ShellDensity) -> Result<ShellDeck, Ge
             *id = next;
         }
     }
-    place_masses(condition, &xs, &grid, &coaming, &b, &ids)
+    place_masses(condition, &xs, &grid, &coaming, &b, &ids, &longitudinal)
         .map(|(masses, points)| finish(condition, density, &b, &ids, masses, points, t))
 }
 
-/// The non-structural mass of each mass item: (item name, mass per unit area in kg/m², the
-/// indices of the shells that carry it).
+/// The `*MASS` elements of each mass item: (item name, mass per node, nodes).
 type MassSets = Vec<(String, f64, Vec<usize>)>;
-
-/// The grid position (column −8…8, level) of each builder node; `None` for the coaming tops.
-fn grid_positions(b: &Builder, grid: &[Vec<Vec<usize>>]) -> Vec<Option<(i32, usize)>> {
-    let mut at = vec![None; b.nodes.len()];
-    for station in grid {
-        for (c, column) in station.iter().enumerate() {
-            for (j, &n) in column.iter().enumerate() {
-                at[n] = Some((c as i32 - 8, j));
-            }
-        }
-    }
-    at
-}
-
-/// Whether a grid node (column i, level j) is in a region's part of the section.
-fn in_region(region: Region, i: i32, j: usize) -> bool {
-    let i = i.unsigned_abs() as usize;
-    let is = INNER_SIDE;
-    match region {
-        Region::All => true,
-        Region::Below(h) => LEVELS[j] <= h + 1e-9,
-        Region::InnerBottom => j == INNER_BOTTOM && i <= is,
-        Region::Hold => (j == INNER_BOTTOM && i <= is) || (i == is && j > INNER_BOTTOM),
-        Region::DoubleBottom => j <= INNER_BOTTOM,
-        Region::Wing => i >= is && (INNER_BOTTOM..=STRINGERS[2]).contains(&j),
-        Region::LowerWing => i >= is && j <= 4,
-        Region::Deck => j == DECK && i >= is,
-    }
-}
-
-/// The area in m² of a builder shell (half the cross product of its diagonals: exact for a
-/// plane quad).
-fn shell_area(b: &Builder, q: &[usize; 4]) -> f64 {
-    let p = q.map(|n| b.nodes[n]);
-    0.5 * norm(cross(sub(p[2], p[0]), sub(p[3], p[1])))
-}
 
 fn place_masses(
     condition: Condition,
@@ -699,34 +655,47 @@ fn place_masses(
     coaming: &[Option<[usize; 2]>],
     b: &Builder,
     ids: &[u64],
+    longitudinal: &[bool],
 ) -> Result<(MassSets, Vec<(String, u64)>), GenerateError> {
-    let at = grid_positions(b, grid);
+    let is = INNER_SIDE;
     let mut sets = Vec::new();
     for item in condition.items() {
         let region = region(&item)?;
-        // Half-open ranges [aft, forward) of the shell's mid-length.
-        let inside = |x: f64| x >= item.aft - 1e-9 && x < item.forward - 1e-9;
-        let mut shells = Vec::new();
-        let mut area = 0.0;
-        for (e, (member, q)) in b.elements.iter().enumerate() {
-            // Masses sit on the longitudinal members only: on a bulkhead's or floor's plating
-            // they would make drum modes of the plates.
-            if member.is_transverse() {
+        let last = xs.len() - 1;
+        let mut nodes = Vec::new();
+        for (k, &x) in xs.iter().enumerate() {
+            // Half-open ranges [aft, forward), the FP station in the last item reaching it.
+            let inside = x >= item.aft - 1e-9
+                && (x < item.forward - 1e-9 || (k == last && item.forward >= LENGTH));
+            if !inside {
                 continue;
             }
-            let x = 0.25 * q.iter().map(|&n| b.nodes[n][0]).sum::<f64>();
-            let take = q.iter().all(|&n| match at[n] {
-                Some((i, j)) => in_region(region, i, j),
-                None => region == Region::All,
-            });
-            if take && inside(x) {
-                shells.push(e);
-                area += shell_area(b, q);
+            for (c, column) in grid[k].iter().enumerate() {
+                let i = c.abs_diff(8);
+                for (j, &n) in column.iter().enumerate() {
+                    let take = match region {
+                        Region::All => true,
+                        Region::Below(h) => LEVELS[j] <= h + 1e-9,
+                        Region::InnerBottom => j == INNER_BOTTOM && i <= is,
+                        Region::Hold => {
+                            (j == INNER_BOTTOM && i <= is) || (i == is && j > INNER_BOTTOM)
+                        }
+                        Region::DoubleBottom => j <= INNER_BOTTOM,
+                        Region::Wing => i >= is && (INNER_BOTTOM..=STRINGERS[2]).contains(&j),
+                        Region::LowerWing => i >= is && j <= 4,
+                        Region::Deck => j == DECK && i >= is,
+                    };
+                    // Masses sit on the nodes of longitudinal members only: on a bulkhead's or
+                    // floor's own nodes they would make drum modes of the plates.
+                    if take && longitudinal[n] {
+                        nodes.push(n);
+                    }
+                }
             }
         }
-        if shells.is_empty() {
+        if nodes.is_empty() {
             return Err(GenerateError::ShellMass(format!(
-                "\"{}\" ({:.0}–{:.0} m) has no shells",
+                "\"{}\" ({:.0}–{:.0} m) has no nodes",
                 item.name, item.aft, item.forward
             )));
         }
@@ -745,7 +714,7 @@ fn place_masses(
                 )));
             }
         }
-        sets.push((item.name.to_string(), mass / area, shells));
+        sets.push((item.name.to_string(), mass / nodes.len() as f64, nodes));
     }
     // Named points: the nearest station to a position, then the grid node.
     let nearest = |x: f64| {
@@ -786,20 +755,13 @@ fn finish(
     points: Vec<(String, u64)>,
     t: f64,
 ) -> ShellDeck {
-    // The items each shell carries, and the nodal masses: the shells' lumped steel plus their
-    // non-structural mass, a quarter at each node.
-    let mut carried = vec![Vec::new(); b.elements.len()];
+    // Nodal masses: the shells' lumped steel plus the point masses.
     let mut nodal = b.steel.clone();
-    let mut nonstructural_mass = 0.0;
-    for (k, (_, q, shells)) in masses.iter().enumerate() {
-        for &e in shells {
-            carried[e].push(k);
-            let quad = &b.elements[e].1;
-            let m = q * shell_area(b, quad);
-            for &n in quad {
-                nodal[n] += 0.25 * m;
-            }
-            nonstructural_mass += m;
+    let mut point_mass = 0.0;
+    for (_, m, nodes) in &masses {
+        for &n in nodes {
+            nodal[n] += m;
+            point_mass += m;
         }
     }
     let mass_properties = lumped_mass_properties(&b.nodes, &nodal);
@@ -814,17 +776,16 @@ fn finish(
         s,
         "** wetmodes: the 171 m container ship of Ergin & Ugurlu, {} condition, as a shell FE \
          model\n** (wetmodes example container-ship-deck --condition {} --density {}).\n** \
-         {} nodes, {} S4 shells (steel {:.1} t), {:.1} t of non-structural mass in the shells' \
-         density; total {:.1} t.\n** x forward from the AP, y to port, z up from the waterline \
-         (draught {:.4} m). SI units.",
+         {} nodes, {} S4 shells (steel {:.1} t), {:.1} t of *MASS elements; total {:.1} t.\n** \
+         x forward from the AP, y to port, z up from the waterline (draught {:.4} m). SI units.",
         condition.name(),
         condition.name(),
         density.name(),
         written,
         b.elements.len(),
         steel_mass / 1000.0,
-        nonstructural_mass / 1000.0,
-        (steel_mass + nonstructural_mass) / 1000.0,
+        point_mass / 1000.0,
+        (steel_mass + point_mass) / 1000.0,
         t
     );
     let _ = writeln!(s, "*NODE, NSET=NALL");
@@ -835,82 +796,89 @@ fn finish(
     }
     let mut id = 0u64;
     let mut outer = Vec::new();
-    // Per member, its shells' ids grouped by the items they carry.
-    let mut groups: Vec<(Member, BTreeMap<&[usize], Vec<u64>>)> = Vec::new();
     for (member, _) in THICKNESSES {
-        let elements: Vec<usize> = (0..b.elements.len())
-            .filter(|&e| b.elements[e].0 == member)
+        let elements: Vec<&[usize; 4]> = b
+            .elements
+            .iter()
+            .filter(|(m, _)| *m == member)
+            .map(|(_, q)| q)
             .collect();
         if elements.is_empty() {
             continue;
         }
         let _ = writeln!(s, "*ELEMENT, TYPE=S4, ELSET={}", member.set_name());
         let first = id + 1;
-        let mut by_items: BTreeMap<&[usize], Vec<u64>> = BTreeMap::new();
-        for e in elements {
+        for q in elements {
             id += 1;
-            let q = &b.elements[e].1;
             let _ = writeln!(
                 s,
                 "{id}, {}, {}, {}, {}",
                 ids[q[0]], ids[q[1]], ids[q[2]], ids[q[3]]
             );
-            by_items.entry(&carried[e]).or_default().push(id);
         }
         if member.is_outer() {
             outer.push((first, id));
         }
-        groups.push((member, by_items));
     }
     let shells = id;
     let _ = writeln!(s, "*ELSET, ELSET=OUTER");
     for (first, last) in &outer {
         let _ = writeln!(s, "{}", member_range(*first, *last));
     }
-    for (k, (name, q, shells)) in masses.iter().enumerate() {
-        let area: f64 = shells
-            .iter()
-            .map(|&e| shell_area(b, &b.elements[e].1))
-            .sum();
+    for (k, (name, m, nodes)) in masses.iter().enumerate() {
+        let set = format!("MASS{}", k + 1);
         let _ = writeln!(
             s,
-            "** item {}: {name}, {:.3} t as {q:.3} kg/m² on {} shells ({area:.1} m²)",
-            k + 1,
-            q * area / 1000.0,
-            shells.len()
+            "** {name}: {:.3} t on {} nodes",
+            m * nodes.len() as f64 / 1000.0,
+            nodes.len()
         );
+        let _ = writeln!(s, "*ELEMENT, TYPE=MASS, ELSET={set}");
+        for &n in nodes {
+            id += 1;
+            let _ = writeln!(s, "{id}, {}", ids[n]);
+        }
+        let _ = writeln!(s, "*MASS, ELSET={set}\n{m:.6e}");
     }
     let _ = writeln!(
         s,
         "*MATERIAL, NAME=STEEL\n*ELASTIC\n{YOUNGS_MODULUS:.4e}, {POISSON_RATIO}\n*DENSITY\n{STEEL_DENSITY}"
     );
-    for (member, by_items) in &groups {
-        let thickness = member.thickness();
-        let steel = STEEL_DENSITY * member.mass_thickness() / thickness;
-        let own = format!("STEEL{}", member.set_name());
-        let plain = member.transverse_ratio() == 1.0 && steel == STEEL_DENSITY;
-        for (n, (items, elements)) in by_items.iter().enumerate() {
-            let (set, material) = if by_items.len() == 1 && items.is_empty() {
-                (member.set_name().to_string(), own.clone())
-            } else {
-                let set = format!("{}{}", member.set_name(), n + 1);
-                let _ = writeln!(s, "*ELSET, ELSET={set}\n{}", id_list(elements));
-                (set.clone(), format!("STEEL{set}"))
-            };
-            // The shell's density: its steel plus the non-structural mass of the items it
-            // carries, spread over its thickness (`{}` prints the shortest exact decimal).
-            let extra: f64 = items.iter().map(|&k| masses[k].1).sum::<f64>() / thickness;
-            let material = if plain && items.is_empty() {
-                "STEEL".to_string()
-            } else {
-                s.push_str(&material_card(&material, *member, steel + extra));
-                material
-            };
+    let shear_modulus = YOUNGS_MODULUS / (2.0 * (1.0 + POISSON_RATIO));
+    for (member, thickness) in THICKNESSES {
+        let ratio = member.transverse_ratio();
+        let material = if ratio < 1.0 {
+            // Orthotropic in the global axes, 1 = x along the stiffeners, transversely isotropic
+            // about x (so the axes of the bilge's inclined plating need no orientation).
+            let name = format!("STEEL{}", member.set_name());
+            let (e, g, nu) = (YOUNGS_MODULUS, shear_modulus, POISSON_RATIO);
             let _ = writeln!(
                 s,
-                "*SHELL SECTION, ELSET={set}, MATERIAL={material}\n{thickness}"
+                "*MATERIAL, NAME={name}\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n{e:.4e}, {:.4e}, \
+                 {:.4e}, {nu}, {nu}, {nu}, {:.4e}, {:.4e}\n{:.4e}\n*DENSITY\n{STEEL_DENSITY}",
+                e * ratio,
+                e * ratio,
+                g * ratio,
+                g * ratio,
+                g * ratio
             );
-        }
+            name
+        } else if member.mass_thickness() == thickness {
+            "STEEL".to_string()
+        } else {
+            let name = format!("STEEL{}", member.set_name());
+            let density = STEEL_DENSITY * member.mass_thickness() / thickness;
+            let _ = writeln!(
+                s,
+                "*MATERIAL, NAME={name}\n*ELASTIC\n{YOUNGS_MODULUS:.4e}, {POISSON_RATIO}\n*DENSITY\n{density}"
+            );
+            name
+        };
+        let _ = writeln!(
+            s,
+            "*SHELL SECTION, ELSET={}, MATERIAL={material}\n{thickness}",
+            member.set_name()
+        );
     }
     let _ = writeln!(
         s,
@@ -922,33 +890,10 @@ fn finish(
         shells: shells as usize,
         members,
         steel_mass,
-        nonstructural_mass,
+        point_mass,
         mass_properties,
         points,
         draught: t,
-    }
-}
-
-/// The `*MATERIAL` card of a member's shells with a density in kg/m³: steel, orthotropic for
-/// the longitudinally stiffened members ([`Member::transverse_ratio`]).
-fn material_card(name: &str, member: Member, density: f64) -> String {
-    let ratio = member.transverse_ratio();
-    let (e, nu) = (YOUNGS_MODULUS, POISSON_RATIO);
-    if ratio < 1.0 {
-        // Orthotropic in the global axes, 1 = x along the stiffeners, transversely isotropic
-        // about x (so the axes of the bilge's inclined plating need no orientation).
-        let g = e / (2.0 * (1.0 + nu));
-        format!(
-            "*MATERIAL, NAME={name}\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n{e:.4e}, {:.4e}, \
-             {:.4e}, {nu}, {nu}, {nu}, {:.4e}, {:.4e}\n{:.4e}\n*DENSITY\n{density}\n",
-            e * ratio,
-            e * ratio,
-            g * ratio,
-            g * ratio,
-            g * ratio
-        )
-    } else {
-        format!("*MATERIAL, NAME={name}\n*ELASTIC\n{e:.4e}, {nu}\n*DENSITY\n{density}\n")
     }
 }
 
@@ -959,12 +904,7 @@ pub const MODES: usize = 30;
 /// `first, last, 1` as an `*ELSET, GENERATE`-free list line: ccx and the importer read the
 /// range as its members.
 fn member_range(first: u64, last: u64) -> String {
-    id_list(&(first..=last).collect::<Vec<_>>())
-}
-
-/// Ids as `*ELSET` data lines of 16.
-fn id_list(ids: &[u64]) -> String {
-    ids.iter()
+    (first..=last)
         .map(|e| e.to_string())
         .collect::<Vec<_>>()
         .chunks(16)
@@ -1065,7 +1005,7 @@ mod tests {
             let deck = deck(condition, ShellDensity::Coarse).unwrap();
             // The shells' steel and the point masses add up to Table 2's displacement (sums of
             // ~10⁴ terms: round-off ~1e-12 relative).
-            let total = deck.steel_mass + deck.nonstructural_mass;
+            let total = deck.steel_mass + deck.point_mass;
             assert!((total / condition.total_mass() - 1.0).abs() < 1e-10);
             assert!((deck.mass_properties.mass / total - 1.0).abs() < 1e-10);
             assert_eq!(
@@ -1078,7 +1018,7 @@ mod tests {
     #[test]
     fn full_deck_is_about_twenty_thousand_shells_with_every_member() {
         let deck = deck(Condition::FullLoad, ShellDensity::Full).unwrap();
-        assert!((20_000..22_000).contains(&deck.shells), "{}", deck.shells);
+        assert!((19_000..21_000).contains(&deck.shells), "{}", deck.shells);
         assert_eq!(deck.members.len(), THICKNESSES.len());
         assert_eq!(deck.points.len(), POINT_NAMES.len());
     }
