@@ -11,9 +11,9 @@
 # (or $WORK), never into the source tree.
 # DENSITY=coarse|full (default coarse; see docs/container-ship.md on the full mesh) picks the
 # bundled structural mesh (with full, the coarse decks are also run for the fingerprints);
-# OMP_NUM_THREADS (default 1) the threads of ccx (one thread costs less CPU). ccx exits 0 even
-# when its eigen solution fails (as the full deck's did while the masses were *MASS elements),
-# so every mode's U^T*M*U in its log is checked to be 1.
+# OMP_NUM_THREADS (default 1) the threads of ccx (the only failed full-density solutions seen
+# used 2; one thread also costs less CPU). ccx exits 0 even when its eigen solution fails, so
+# every mode's U^T*M*U in its log is checked to be 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
