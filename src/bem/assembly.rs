@@ -572,8 +572,8 @@ impl BlockContext<'_> {
                 let xi = self.mesh.nodes[self.order[first + r]];
                 let y = image.source(xi);
                 let s = k * rows + r;
-                for c in 0..3 {
-                    scratch.source[c][s] = y[c];
+                for (coordinate, &v) in scratch.source.iter_mut().zip(&y) {
+                    coordinate[s] = v;
                 }
                 scratch.on_node[s] = distance(y, xi) <= self.tolerance;
             }
