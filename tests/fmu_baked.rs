@@ -455,3 +455,50 @@ fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
     assert!(error.to_string().contains("another model"), "{error}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// What `wetmodes fmu --bake` writes is what the FMU accepts: the CLI bakes with the FMU's own
+/// BEM options, so the archive's resources/added_mass.json instantiates (fmi2Instantiate is not
+/// NULL) and initialization logs that A comes from it. (A CLI option that baked with other
+/// options, as `--edge-grading` once did, made FMUs that refused their own file.)
+#[test]
+fn the_clis_baked_file_is_accepted_by_the_fmu() {
+    let dir = std::env::temp_dir().join(format!("wetmodes-bake-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bytes = model_bytes(1012.0);
+    let model_path = dir.join("hull.json");
+    std::fs::write(&model_path, &bytes).unwrap();
+    // Any bytes stand in for the shared library: packaging does not look into it.
+    let library = dir.join("libwetmodes.so");
+    std::fs::write(&library, b"not a library").unwrap();
+    let fmu = dir.join("hull.fmu");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+        .arg("fmu")
+        .arg(&model_path)
+        .arg("-o")
+        .arg(&fmu)
+        .arg("--library")
+        .arg(&library)
+        .arg("--bake")
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+    let mut baked = Vec::new();
+    archive
+        .by_name(&format!("resources/{BAKED_FILE}"))
+        .unwrap()
+        .read_to_end(&mut baked)
+        .unwrap();
+    let fixture = Fixture::new("cli", &bytes, Some(&baked));
+    let log = new_log();
+    let c = fixture.instantiate(&guid_baked(&bytes, &baked), log);
+    assert!(!c.is_null(), "{}", logged(log));
+    let outputs = initialized_outputs(c, 1012.0);
+    assert!(outputs.iter().all(|v| v.is_finite()));
+    assert!(logged(log).contains("no BEM"), "{}", logged(log));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -40,10 +40,6 @@ pub struct FmuArgs {
     /// the BEM. Without it, the FMU computes the added mass when it is initialized.
     #[arg(long)]
     bake: bool,
-    /// With --bake: the BEM's grading toward sharp edges (see `wetmodes analyze --help`). An FMU
-    /// that is not baked computes the added mass with the default.
-    #[arg(long, value_name = "PROFILE", requires = "bake", value_parser = super::parse_edge_grading)]
-    edge_grading: Option<super::EdgeGradingChoice>,
 }
 
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
@@ -105,10 +101,9 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
             .map_err(|_| anyhow!("{}: not UTF-8 text", args.model.display()))?;
         let model = Model::from_json(text, &args.model.display().to_string())?;
         let started = Instant::now();
-        let mut options = super::progress::bem_options(bem::Options::default().solver);
-        if let Some(choice) = args.edge_grading {
-            options.edge_grading = choice.0;
-        }
+        // The FMU's own options (the defaults, as an unbaked FMU computes A with): the FMU
+        // refuses a baked A of any other options (`baked::a_sha256`).
+        let options = super::progress::bem_options(bem::Options::default().solver);
         let baked = BakedAddedMass::compute(&model, &bytes, &options)?;
         let guid = packaging::bake::bake_fmu(&args.output, &baked)?;
         eprintln!(
