@@ -357,20 +357,55 @@ fn fmi3_takes_the_baked_added_mass() {
     }
 }
 
+/// The files `wetmodes fmu` packages, in a temporary folder of their own: the model file of
+/// density `density`, a stand-in for the shared library (packaging does not look into it) and
+/// the path of the FMU to write.
+struct PackagingInputs {
+    dir: PathBuf,
+    bytes: Vec<u8>,
+    model_path: PathBuf,
+    library: PathBuf,
+    fmu: PathBuf,
+}
+
+impl PackagingInputs {
+    fn new(tag: &str, density: f64) -> PackagingInputs {
+        let dir = std::env::temp_dir().join(format!("wetmodes-bake-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bytes = model_bytes(density);
+        let model_path = dir.join("hull.json");
+        std::fs::write(&model_path, &bytes).unwrap();
+        let library = dir.join("libwetmodes.so");
+        std::fs::write(&library, b"not a library").unwrap();
+        let fmu = dir.join("hull.fmu");
+        PackagingInputs {
+            dir,
+            bytes,
+            model_path,
+            library,
+            fmu,
+        }
+    }
+
+    /// (folder, model bytes, model file, library, FMU path).
+    fn into_parts(self) -> (PathBuf, Vec<u8>, PathBuf, PathBuf, PathBuf) {
+        (
+            self.dir,
+            self.bytes,
+            self.model_path,
+            self.library,
+            self.fmu,
+        )
+    }
+}
+
 /// `bake_fmu` adds resources/added_mass.json to an FMU archive and sets the guid of its
 /// modelDescription.xml to the one the bundled files give; every other entry is unchanged, and a
 /// second bake or a baked file of another model is refused.
 #[test]
 fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
-    let dir = std::env::temp_dir().join(format!("wetmodes-bake-archive-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let bytes = model_bytes(1005.0);
-    let model_path = dir.join("hull.json");
-    std::fs::write(&model_path, &bytes).unwrap();
-    // Any bytes stand in for the shared library: bake_fmu does not look into it.
-    let library = dir.join("libwetmodes.so");
-    std::fs::write(&library, b"not a library").unwrap();
-    let fmu = dir.join("hull.fmu");
+    let inputs = PackagingInputs::new("archive", 1005.0);
+    let (dir, bytes, model_path, library, fmu) = inputs.into_parts();
     let entries = |path: &PathBuf| -> Vec<(String, Vec<u8>)> {
         let file = std::fs::File::open(path).unwrap();
         let mut archive = zip::ZipArchive::new(file).unwrap();
@@ -384,25 +419,12 @@ fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
             .collect()
     };
     for version in [2, 3] {
-        if version == 2 {
-            wetmodes::packaging::write_fmu(
-                wetmodes::packaging::FmiVersion::Fmi2,
-                &model_path,
-                &fmu,
-                "hull",
-                &library,
-            )
-            .unwrap();
+        let fmi = if version == 2 {
+            wetmodes::packaging::FmiVersion::Fmi2
         } else {
-            wetmodes::packaging::write_fmu(
-                wetmodes::packaging::FmiVersion::Fmi3,
-                &model_path,
-                &fmu,
-                "hull",
-                &library,
-            )
-            .unwrap();
-        }
+            wetmodes::packaging::FmiVersion::Fmi3
+        };
+        wetmodes::packaging::write_fmu(fmi, &model_path, &fmu, "hull", &library).unwrap();
         let before = entries(&fmu);
         let baked = bake(&bytes);
         let new_guid = wetmodes::packaging::bake::bake_fmu(&fmu, &baked).unwrap();
@@ -462,15 +484,8 @@ fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
 /// options, as `--edge-grading` once did, made FMUs that refused their own file.)
 #[test]
 fn the_clis_baked_file_is_accepted_by_the_fmu() {
-    let dir = std::env::temp_dir().join(format!("wetmodes-bake-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let bytes = model_bytes(1012.0);
-    let model_path = dir.join("hull.json");
-    std::fs::write(&model_path, &bytes).unwrap();
-    // Any bytes stand in for the shared library: packaging does not look into it.
-    let library = dir.join("libwetmodes.so");
-    std::fs::write(&library, b"not a library").unwrap();
-    let fmu = dir.join("hull.fmu");
+    let inputs = PackagingInputs::new("cli", 1012.0);
+    let (dir, bytes, model_path, library, fmu) = inputs.into_parts();
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_wetmodes"))
         .arg("fmu")
         .arg(&model_path)
