@@ -211,6 +211,7 @@ struct Row<'r> {
 impl Row<'_> {
     /// Adds the integrals over `samples` of (part of) an element with nodes `nodes`; the
     /// samples' shape function a belongs to the element's corner `corners[a]`.
+    #[inline(always)]
     fn add(
         &mut self,
         nodes: [usize; 4],
@@ -307,6 +308,7 @@ fn contract_far(rhs: &mut [f64], combined: &mut [[f64; 4]], q: &[f64], targets: 
 
 /// b_r −= Σ_bc moment_bc u_r,bc for the modes r of each target, b_r at `rhs[r·stride]`, then
 /// clears `moments`.
+#[inline(always)]
 fn contract_near(
     rhs: &mut [f64],
     stride: usize,
@@ -475,12 +477,37 @@ pub(crate) fn assemble(
     blocks.into_par_iter().try_for_each_init(
         || Scratch::new(nodes, images.len(), group_count, total_modes, targets.len()),
         |scratch, mut block| {
-            context.assemble_block(scratch, &mut block)?;
+            pulp::Arch::new().dispatch(BlockTask {
+                context: &context,
+                scratch,
+                block: &mut block,
+            })?;
             rows_done(block.rows);
             Ok::<(), BemError>(())
         },
     )?;
     Ok(systems)
+}
+
+/// One block of [`assemble`] as a task for pulp's run-time dispatch: the block's loops are
+/// compiled once more for AVX2 (and FMA) and that copy is taken on a CPU that has it, safely. The
+/// far kernel then runs 4 lanes per sqrt and division instead of SSE2's 2. No operation is fused
+/// or reordered (Rust does not contract a·b + c), so the rows are the same bits either way.
+struct BlockTask<'t, 'c, 'b> {
+    context: &'t BlockContext<'c>,
+    scratch: &'t mut Scratch,
+    block: &'t mut Block<'b>,
+}
+
+impl pulp::WithSimd for BlockTask<'_, '_, '_> {
+    type Output = Result<(), BemError>;
+
+    /// Inlined, with everything [`BlockContext::assemble_block`] inlines, into the function
+    /// compiled for the chosen instruction set.
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.context.assemble_block(self.scratch, self.block)
+    }
 }
 
 /// What every block of [`assemble`] reads.
@@ -554,6 +581,7 @@ impl Scratch {
 
 impl BlockContext<'_> {
     /// Assembles the rows of `block` and writes them into its targets' systems.
+    #[inline(always)]
     fn assemble_block(&self, scratch: &mut Scratch, block: &mut Block) -> Result<(), BemError> {
         let disc = self.disc;
         let (first, rows) = (block.first, block.rows);
@@ -618,6 +646,7 @@ impl BlockContext<'_> {
     /// its single layer per target into the chunk's columns from `column` on. The kernel is
     /// evaluated for all sources of a point in one loop, which the compiler vectorizes and
     /// pipelines (sqrt and division dominate).
+    #[inline(always)]
     fn add_far(&self, scratch: &mut Scratch, index: usize, rows: usize, column: usize) {
         let disc = self.disc;
         let e = &disc.elements[index];
@@ -725,6 +754,7 @@ impl BlockContext<'_> {
 
     /// The sources of the block that element `index` is not far from: 4 × 4, subdivided or
     /// singular, one row at a time, their single layer contracted per row.
+    #[inline(always)]
     fn add_near(&self, scratch: &mut Scratch, index: usize, first: usize, rows: usize) {
         let disc = self.disc;
         let e = &disc.elements[index];
@@ -784,6 +814,7 @@ impl BlockContext<'_> {
     /// Forms each target's scaled rows of the block from the integrals in `scratch`: the
     /// double layers of the groups combined with the target's weights, divided by the diagonal
     /// c_i − H_ii.
+    #[inline(always)]
     fn write_rows(&self, scratch: &Scratch, block: &mut Block) -> Result<(), BemError> {
         let (first, rows) = (block.first, block.rows);
         let stride = scratch.stride;
@@ -908,6 +939,7 @@ pub(super) fn element_integrals(
 
 /// Adds the integrals over element `index` whose corner `corner` is the source point `y`:
 /// Duffy from that corner (a triangle's collapsed corner is first renumbered to corner 0).
+#[inline(always)]
 fn singular(
     disc: &Discretization,
     index: usize,
