@@ -556,6 +556,10 @@ struct Scratch {
     moments: Vec<[f64; 12]>,
 }
 
+/// Columns of a block's rows formed together before they are written ([`BlockContext::write_rows`]):
+/// 8 doubles, one cache line of each row.
+const COLUMN_TILE: usize = 8;
+
 /// Elements whose far single layers are multiplied with the modes' normal velocities together
 /// (one matrix product per chunk and target).
 const CHUNK: usize = 128;
@@ -849,9 +853,35 @@ impl BlockContext<'_> {
             for (f, d) in scale.iter_mut().zip(&diagonal[..own]) {
                 *f = -1.0 / d;
             }
-            for (u, &j) in self.order[..n].iter().enumerate() {
-                for (r, f) in scale[..own].iter().enumerate() {
-                    matrix[r * n + u] = h(j, r) * f;
+            // A tile of columns at a time: each column's rows are read contiguously from the
+            // node-major scratch, and each row of the tile is written as one run (column by
+            // column, every store went to another row: a tenth of the ship's time). The sum
+            // over the groups is the one `h` forms, in the same order.
+            let mut tile = [[0.0; ROW_BLOCK]; COLUMN_TILE];
+            for (c, columns) in self.order[..n].chunks(COLUMN_TILE).enumerate() {
+                for (values, &j) in tile.iter_mut().zip(columns) {
+                    let column = &scratch.double_layer[j * stride..(j + 1) * stride];
+                    let values = &mut values[..own];
+                    let w0 = weight(0);
+                    for (v, &d) in values.iter_mut().zip(&column[..own]) {
+                        *v = w0 * d;
+                    }
+                    for g in 1..groups {
+                        let w = weight(g);
+                        let group = &column[g * ROW_BLOCK..g * ROW_BLOCK + own];
+                        for (v, &d) in values.iter_mut().zip(group) {
+                            *v += w * d;
+                        }
+                    }
+                    for (v, f) in values.iter_mut().zip(&scale[..own]) {
+                        *v *= f;
+                    }
+                }
+                let u0 = c * COLUMN_TILE;
+                for (r, out) in matrix.chunks_exact_mut(n).take(own).enumerate() {
+                    for (o, values) in out[u0..u0 + columns.len()].iter_mut().zip(&tile) {
+                        *o = values[r];
+                    }
                 }
             }
             for r in 0..own {
