@@ -3,6 +3,7 @@
 use faer::linalg::matmul::matmul;
 use faer::prelude::*;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
+use rayon::prelude::*;
 
 use super::BemError;
 
@@ -10,6 +11,9 @@ use super::BemError;
 pub(crate) const MAX_ITERATIONS: usize = 500;
 /// Krylov vectors kept per right-hand side before a restart.
 const RESTART: usize = 60;
+
+/// Fewest rows of the dense K a thread takes in one run of a parallel product.
+const PRODUCT_ROWS: usize = 256;
 
 /// A square matrix the iterative solver multiplies by: the dense system or the compressed one.
 pub(crate) trait Operator: Sync {
@@ -34,12 +38,42 @@ impl Operator for Dense<'_> {
         // (K x)ᵀ = xᵀ Kᵀ, and a row-major K is the column-major Kᵀ: with Kᵀ on the right and
         // a few columns in x, faer reads K where it lies. (K x itself repacked all of K, the
         // size of the matrix, on every product: a third of the solve's time on the ship.)
+        //
+        // With threads, each takes its own run of K's rows (Kᵀ's columns) in a sequential
+        // product: faer's own parallel product waits in a spin barrier between its steps (18 %
+        // of the ship's samples with 2 threads under load). Each entry is the same dot product
+        // either way.
         let n = self.n;
         let kt = MatRef::from_column_major_slice(self.matrix, n, n);
         let xt = x.transpose().to_owned();
-        let mut yt = Mat::<f64>::zeros(x.ncols(), n);
-        matmul(yt.as_mut(), Accum::Replace, xt.as_ref(), kt, 1.0, par);
-        out.copy_from(yt.transpose());
+        let runs = match par {
+            Par::Seq => 1,
+            Par::Rayon(threads) => (4 * threads.get()).min(n.div_ceil(PRODUCT_ROWS)).max(1),
+        };
+        let length = n.div_ceil(runs);
+        let parts: Vec<(usize, Mat<f64>)> = (0..n)
+            .step_by(length)
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|start| {
+                let rows = length.min(n - start);
+                let mut yt = Mat::<f64>::zeros(x.ncols(), rows);
+                matmul(
+                    yt.as_mut(),
+                    Accum::Replace,
+                    xt.as_ref(),
+                    kt.subcols(start, rows),
+                    1.0,
+                    Par::Seq,
+                );
+                (start, yt)
+            })
+            .collect();
+        for (start, yt) in parts {
+            out.as_mut()
+                .subrows_mut(start, yt.ncols())
+                .copy_from(yt.transpose());
+        }
     }
 }
 
