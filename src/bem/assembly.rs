@@ -115,7 +115,7 @@ pub(crate) struct Discretization<'a> {
     near: Vec<Vec<Sample>>,
     /// [`corner_displacements`] of every element.
     corner_modes: Vec<Vec<f64>>,
-    near_rule: Vec<Point>,
+    near_rule: [Point; NEAR_POINTS],
     duffy: [Vec<Point>; 4],
     /// The elements that hold each node, with the corner the node is at.
     pub(super) node_elements: Vec<Vec<(usize, usize)>>,
@@ -129,7 +129,8 @@ impl<'a> Discretization<'a> {
             .map(|p| Element::new(mesh, p))
             .collect();
         let far_rule = gauss_square(2);
-        let near_rule = gauss_square(4);
+        let square = gauss_square(4);
+        let near_rule: [Point; NEAR_POINTS] = std::array::from_fn(|i| square[i]);
         let far_samples: Vec<Vec<Sample>> = elements
             .iter()
             .map(|e| e.samples(&far_rule, 0.0, 0.0, 1.0))
@@ -329,27 +330,42 @@ fn contract_near(
     }
 }
 
-fn subdivide(
-    disc: &Discretization,
-    e: &Element,
-    y: [f64; 3],
-    sign: f64,
-    [s0, t0, h]: [f64; 3],
-    depth: usize,
-    row: &mut Row,
-) {
-    let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
-    if depth == MAX_DEPTH
-        || h * e.size <= disc.length_tolerance
-        || distance(y, center) >= NEAR_RATIO * h * e.size
-    {
-        let samples = e.samples(&disc.near_rule, s0, t0, h);
-        row.add(e.nodes, SAME_CORNERS, &samples, y, sign);
-        return;
-    }
-    let half = 0.5 * h;
-    for (ds, dt) in [(0.0, 0.0), (half, 0.0), (0.0, half), (half, half)] {
-        subdivide(disc, e, y, sign, [s0 + ds, t0 + dt, half], depth + 1, row);
+/// Points of the 4 × 4 rule of the near field and of each subdivided piece.
+const NEAR_POINTS: usize = 16;
+
+/// Pieces waiting in [`subdivide`]'s depth-first walk at most: three siblings per level below
+/// the one taken, and the four children of the deepest.
+const PIECES: usize = 3 * MAX_DEPTH + 4;
+
+/// Adds the integrals over element `e` for a source `y` near it: the parameter square is
+/// halved in s and t until each piece is [`NEAR_RATIO`] of its size from the source (or
+/// [`MAX_DEPTH`] levels down, or smaller than the length tolerance), and each piece gets the
+/// 4 × 4 rule. Depth first, the quadrants in the order (0, 0), (½, 0), (0, ½), (½, ½): the order
+/// the pieces are summed in. A loop over a stack of pieces rather than a recursion, so that it
+/// is inlined into the dispatched block loop ([`BlockTask`]), with its samples on the stack.
+#[inline(always)]
+fn subdivide(disc: &Discretization, e: &Element, y: [f64; 3], sign: f64, row: &mut Row) {
+    let mut pieces = [([0.0; 3], 0); PIECES];
+    pieces[0] = ([0.0, 0.0, 1.0], 0);
+    let mut pending = 1;
+    while pending > 0 {
+        pending -= 1;
+        let ([s0, t0, h], depth) = pieces[pending];
+        let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
+        if depth == MAX_DEPTH
+            || h * e.size <= disc.length_tolerance
+            || distance(y, center) >= NEAR_RATIO * h * e.size
+        {
+            let samples = e.samples_of(&disc.near_rule, s0, t0, h);
+            row.add(e.nodes, SAME_CORNERS, &samples, y, sign);
+            continue;
+        }
+        let half = 0.5 * h;
+        // Pushed in reverse, taken in order.
+        for (ds, dt) in [(half, half), (0.0, half), (half, 0.0), (0.0, 0.0)] {
+            pieces[pending] = ([s0 + ds, t0 + dt, half], depth + 1);
+            pending += 1;
+        }
     }
 }
 
@@ -664,15 +680,11 @@ impl BlockContext<'_> {
             let normal = [far.normal[0][p], far.normal[1][p], far.normal[2][p]];
             let g = &mut scratch.g[p][..count];
             let dg = &mut scratch.dg[p][..count];
-            // Every source, near or not (straight-line code the compiler vectorizes); the near
-            // ones are zeroed below.
+            // Every source, near or not (straight-line code the compiler vectorizes), the near
+            // ones selected to zero (a blend; their kernel may be infinite).
             for s in 0..count {
-                (g[s], dg[s]) = free_space([x[0] - sx[s], x[1] - sy[s], x[2] - sz[s]], normal);
-            }
-            for s in 0..count {
-                if !is_far[s] {
-                    (g[s], dg[s]) = (0.0, 0.0);
-                }
+                let (gs, dgs) = free_space([x[0] - sx[s], x[1] - sy[s], x[2] - sz[s]], normal);
+                (g[s], dg[s]) = if is_far[s] { (gs, dgs) } else { (0.0, 0.0) };
             }
         }
         let [g0, g1, g2, g3] = &scratch.g;
@@ -800,7 +812,7 @@ impl BlockContext<'_> {
                     None if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 => {
                         row.add(e.nodes, SAME_CORNERS, &disc.near[index], y, sign)
                     }
-                    None => subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, &mut row),
+                    None => subdivide(disc, e, y, sign, &mut row),
                 }
             }
             if any {
@@ -962,7 +974,7 @@ pub(super) fn element_integrals(
         None if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 => {
             row.add(e.nodes, SAME_CORNERS, &disc.near[index], y, sign)
         }
-        None => subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, &mut row),
+        None => subdivide(disc, e, y, sign, &mut row),
     }
     contract_near(rhs, 1, &mut moments, &disc.corner_modes[index], &all);
 }

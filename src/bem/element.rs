@@ -88,10 +88,26 @@ impl Element {
         }
     }
 
+    /// [`Element::samples`] of a rule of `N` points, on the stack.
+    pub fn samples_of<const N: usize>(
+        &self,
+        rule: &[Point; N],
+        s0: f64,
+        t0: f64,
+        h: f64,
+    ) -> [Sample; N] {
+        std::array::from_fn(|i| self.piece_sample(&rule[i], s0, t0, h))
+    }
+
+    /// The sample of the rule's point `p` mapped to the sub-square [s0, s0 + h] × [t0, t0 + h].
+    fn piece_sample(&self, p: &Point, s0: f64, t0: f64, h: f64) -> Sample {
+        self.sample(s0 + h * p.s, t0 + h * p.t, h * h * p.weight)
+    }
+
     /// Samples of a rule on the sub-square [s0, s0 + h] × [t0, t0 + h] of the parameter square.
     pub fn samples(&self, rule: &[Point], s0: f64, t0: f64, h: f64) -> Vec<Sample> {
         rule.iter()
-            .map(|p| self.sample(s0 + h * p.s, t0 + h * p.t, h * h * p.weight))
+            .map(|p| self.piece_sample(p, s0, t0, h))
             .collect()
     }
 }
