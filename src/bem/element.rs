@@ -29,6 +29,15 @@ pub(crate) struct Sample {
     pub normal: [f64; 3],
 }
 
+impl Sample {
+    /// Zero everywhere: what an array of samples starts from before it is filled.
+    const ZERO: Sample = Sample {
+        x: [0.0; 3],
+        shape: [0.0; 4],
+        normal: [0.0; 3],
+    };
+}
+
 impl Element {
     pub fn new(mesh: &Mesh, panel: usize) -> Element {
         let nodes = mesh.panels[panel];
@@ -78,6 +87,7 @@ impl Element {
     }
 
     /// The sample at parameter (s, t) with quadrature weight `weight`.
+    #[inline(always)]
     pub fn sample(&self, s: f64, t: f64, weight: f64) -> Sample {
         let shape = bilinear::shape(s, t);
         let n = bilinear::normal(&self.corners, s, t);
@@ -88,7 +98,9 @@ impl Element {
         }
     }
 
-    /// [`Element::samples`] of a rule of `N` points, on the stack.
+    /// [`Element::samples`] of a rule of `N` points, on the stack. (A plain loop: through
+    /// `std::array::from_fn` it was not inlined into the assembly's AVX2 copy.)
+    #[inline(always)]
     pub fn samples_of<const N: usize>(
         &self,
         rule: &[Point; N],
@@ -96,10 +108,15 @@ impl Element {
         t0: f64,
         h: f64,
     ) -> [Sample; N] {
-        std::array::from_fn(|i| self.piece_sample(&rule[i], s0, t0, h))
+        let mut samples = [Sample::ZERO; N];
+        for (sample, p) in samples.iter_mut().zip(rule) {
+            *sample = self.piece_sample(p, s0, t0, h);
+        }
+        samples
     }
 
     /// The sample of the rule's point `p` mapped to the sub-square [s0, s0 + h] × [t0, t0 + h].
+    #[inline(always)]
     fn piece_sample(&self, p: &Point, s0: f64, t0: f64, h: f64) -> Sample {
         self.sample(s0 + h * p.s, t0 + h * p.t, h * h * p.weight)
     }
