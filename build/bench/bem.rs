@@ -22,6 +22,14 @@
 //! Measured 2026-12-16 on the shared 2-core machine, RAYON_NUM_THREADS=2: see
 //! /work/notes/issue-10-speed.md (the lead's closing note) for the table before and after the
 //! assembly changes of that day.
+//!
+//! 2026-12-17 (the assembly's block loop in an AVX2 copy chosen at run time, rows written in
+//! tiles, the subdivision inlined there, the GMRES product split into sequential runs), this
+//! bench of main 01a872e and of the change back to back, twice, RAYON_NUM_THREADS=2, under load
+//! 9-10 (so only the ratios count): hemisphere 10 092 CPU 5.98/5.07 -> 3.54/3.62 s (x0.65), wall
+//! x0.60; ship CPU 12.53/11.28 -> 7.68/6.70 s (x0.60), wall x0.62, solve 7.3/6.0 -> 3.6/2.2 s.
+//! A and the errors are unchanged (the same bits). Scaled to the lead's idle 2.53 s and 4.98 s of
+//! that morning: about 1.6 s and 3.0 s, against the targets 1.5 s and 2.5 s.
 
 use std::f64::consts::PI;
 
