@@ -115,7 +115,7 @@ pub(crate) struct Discretization<'a> {
     near: Vec<Vec<Sample>>,
     /// [`corner_displacements`] of every element.
     corner_modes: Vec<Vec<f64>>,
-    near_rule: Vec<Point>,
+    near_rule: [Point; NEAR_POINTS],
     duffy: [Vec<Point>; 4],
     /// The elements that hold each node, with the corner the node is at.
     pub(super) node_elements: Vec<Vec<(usize, usize)>>,
@@ -129,7 +129,8 @@ impl<'a> Discretization<'a> {
             .map(|p| Element::new(mesh, p))
             .collect();
         let far_rule = gauss_square(2);
-        let near_rule = gauss_square(4);
+        let square = gauss_square(4);
+        let near_rule: [Point; NEAR_POINTS] = std::array::from_fn(|i| square[i]);
         let far_samples: Vec<Vec<Sample>> = elements
             .iter()
             .map(|e| e.samples(&far_rule, 0.0, 0.0, 1.0))
@@ -211,6 +212,7 @@ struct Row<'r> {
 impl Row<'_> {
     /// Adds the integrals over `samples` of (part of) an element with nodes `nodes`; the
     /// samples' shape function a belongs to the element's corner `corners[a]`.
+    #[inline(always)]
     fn add(
         &mut self,
         nodes: [usize; 4],
@@ -307,6 +309,7 @@ fn contract_far(rhs: &mut [f64], combined: &mut [[f64; 4]], q: &[f64], targets: 
 
 /// b_r −= Σ_bc moment_bc u_r,bc for the modes r of each target, b_r at `rhs[r·stride]`, then
 /// clears `moments`.
+#[inline(always)]
 fn contract_near(
     rhs: &mut [f64],
     stride: usize,
@@ -327,27 +330,42 @@ fn contract_near(
     }
 }
 
-fn subdivide(
-    disc: &Discretization,
-    e: &Element,
-    y: [f64; 3],
-    sign: f64,
-    [s0, t0, h]: [f64; 3],
-    depth: usize,
-    row: &mut Row,
-) {
-    let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
-    if depth == MAX_DEPTH
-        || h * e.size <= disc.length_tolerance
-        || distance(y, center) >= NEAR_RATIO * h * e.size
-    {
-        let samples = e.samples(&disc.near_rule, s0, t0, h);
-        row.add(e.nodes, SAME_CORNERS, &samples, y, sign);
-        return;
-    }
-    let half = 0.5 * h;
-    for (ds, dt) in [(0.0, 0.0), (half, 0.0), (0.0, half), (half, half)] {
-        subdivide(disc, e, y, sign, [s0 + ds, t0 + dt, half], depth + 1, row);
+/// Points of the 4 × 4 rule of the near field and of each subdivided piece.
+const NEAR_POINTS: usize = 16;
+
+/// Pieces waiting in [`subdivide`]'s depth-first walk at most: three siblings per level below
+/// the one taken, and the four children of the deepest.
+const PIECES: usize = 3 * MAX_DEPTH + 4;
+
+/// Adds the integrals over element `e` for a source `y` near it: the parameter square is
+/// halved in s and t until each piece is [`NEAR_RATIO`] of its size from the source (or
+/// [`MAX_DEPTH`] levels down, or smaller than the length tolerance), and each piece gets the
+/// 4 × 4 rule. Depth first, the quadrants in the order (0, 0), (½, 0), (0, ½), (½, ½): the order
+/// the pieces are summed in. A loop over a stack of pieces rather than a recursion, so that it
+/// is inlined into the dispatched block loop ([`BlockTask`]), with its samples on the stack.
+#[inline(always)]
+fn subdivide(disc: &Discretization, e: &Element, y: [f64; 3], sign: f64, row: &mut Row) {
+    let mut pieces = [([0.0; 3], 0); PIECES];
+    pieces[0] = ([0.0, 0.0, 1.0], 0);
+    let mut pending = 1;
+    while pending > 0 {
+        pending -= 1;
+        let ([s0, t0, h], depth) = pieces[pending];
+        let center = e.sample(s0 + 0.5 * h, t0 + 0.5 * h, 1.0).x;
+        if depth == MAX_DEPTH
+            || h * e.size <= disc.length_tolerance
+            || distance(y, center) >= NEAR_RATIO * h * e.size
+        {
+            let samples = e.samples_of(&disc.near_rule, s0, t0, h);
+            row.add(e.nodes, SAME_CORNERS, &samples, y, sign);
+            continue;
+        }
+        let half = 0.5 * h;
+        // Pushed in reverse, taken in order.
+        for (ds, dt) in [(half, half), (0.0, half), (half, 0.0), (0.0, 0.0)] {
+            pieces[pending] = ([s0 + ds, t0 + dt, half], depth + 1);
+            pending += 1;
+        }
     }
 }
 
@@ -475,12 +493,37 @@ pub(crate) fn assemble(
     blocks.into_par_iter().try_for_each_init(
         || Scratch::new(nodes, images.len(), group_count, total_modes, targets.len()),
         |scratch, mut block| {
-            context.assemble_block(scratch, &mut block)?;
+            pulp::Arch::new().dispatch(BlockTask {
+                context: &context,
+                scratch,
+                block: &mut block,
+            })?;
             rows_done(block.rows);
             Ok::<(), BemError>(())
         },
     )?;
     Ok(systems)
+}
+
+/// One block of [`assemble`] as a task for pulp's run-time dispatch: the block's loops are
+/// compiled once more for AVX2 (and FMA) and that copy is taken on a CPU that has it, safely. The
+/// far kernel then runs 4 lanes per sqrt and division instead of SSE2's 2. No operation is fused
+/// or reordered (Rust does not contract a·b + c), so the rows are the same bits either way.
+struct BlockTask<'t, 'c, 'b> {
+    context: &'t BlockContext<'c>,
+    scratch: &'t mut Scratch,
+    block: &'t mut Block<'b>,
+}
+
+impl pulp::WithSimd for BlockTask<'_, '_, '_> {
+    type Output = Result<(), BemError>;
+
+    /// Inlined, with everything [`BlockContext::assemble_block`] inlines, into the function
+    /// compiled for the chosen instruction set.
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.context.assemble_block(self.scratch, self.block)
+    }
 }
 
 /// What every block of [`assemble`] reads.
@@ -529,6 +572,10 @@ struct Scratch {
     moments: Vec<[f64; 12]>,
 }
 
+/// Columns of a block's rows formed together before they are written ([`BlockContext::write_rows`]):
+/// 8 doubles, one cache line of each row.
+const COLUMN_TILE: usize = 8;
+
 /// Elements whose far single layers are multiplied with the modes' normal velocities together
 /// (one matrix product per chunk and target).
 const CHUNK: usize = 128;
@@ -554,6 +601,7 @@ impl Scratch {
 
 impl BlockContext<'_> {
     /// Assembles the rows of `block` and writes them into its targets' systems.
+    #[inline(always)]
     fn assemble_block(&self, scratch: &mut Scratch, block: &mut Block) -> Result<(), BemError> {
         let disc = self.disc;
         let (first, rows) = (block.first, block.rows);
@@ -618,6 +666,7 @@ impl BlockContext<'_> {
     /// its single layer per target into the chunk's columns from `column` on. The kernel is
     /// evaluated for all sources of a point in one loop, which the compiler vectorizes and
     /// pipelines (sqrt and division dominate).
+    #[inline(always)]
     fn add_far(&self, scratch: &mut Scratch, index: usize, rows: usize, column: usize) {
         let disc = self.disc;
         let e = &disc.elements[index];
@@ -631,15 +680,11 @@ impl BlockContext<'_> {
             let normal = [far.normal[0][p], far.normal[1][p], far.normal[2][p]];
             let g = &mut scratch.g[p][..count];
             let dg = &mut scratch.dg[p][..count];
-            // Every source, near or not (straight-line code the compiler vectorizes); the near
-            // ones are zeroed below.
+            // Every source, near or not (straight-line code the compiler vectorizes), the near
+            // ones selected to zero (a blend; their kernel may be infinite).
             for s in 0..count {
-                (g[s], dg[s]) = free_space([x[0] - sx[s], x[1] - sy[s], x[2] - sz[s]], normal);
-            }
-            for s in 0..count {
-                if !is_far[s] {
-                    (g[s], dg[s]) = (0.0, 0.0);
-                }
+                let (gs, dgs) = free_space([x[0] - sx[s], x[1] - sy[s], x[2] - sz[s]], normal);
+                (g[s], dg[s]) = if is_far[s] { (gs, dgs) } else { (0.0, 0.0) };
             }
         }
         let [g0, g1, g2, g3] = &scratch.g;
@@ -725,6 +770,7 @@ impl BlockContext<'_> {
 
     /// The sources of the block that element `index` is not far from: 4 × 4, subdivided or
     /// singular, one row at a time, their single layer contracted per row.
+    #[inline(always)]
     fn add_near(&self, scratch: &mut Scratch, index: usize, first: usize, rows: usize) {
         let disc = self.disc;
         let e = &disc.elements[index];
@@ -766,7 +812,7 @@ impl BlockContext<'_> {
                     None if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 => {
                         row.add(e.nodes, SAME_CORNERS, &disc.near[index], y, sign)
                     }
-                    None => subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, &mut row),
+                    None => subdivide(disc, e, y, sign, &mut row),
                 }
             }
             if any {
@@ -784,6 +830,7 @@ impl BlockContext<'_> {
     /// Forms each target's scaled rows of the block from the integrals in `scratch`: the
     /// double layers of the groups combined with the target's weights, divided by the diagonal
     /// c_i − H_ii.
+    #[inline(always)]
     fn write_rows(&self, scratch: &Scratch, block: &mut Block) -> Result<(), BemError> {
         let (first, rows) = (block.first, block.rows);
         let stride = scratch.stride;
@@ -818,9 +865,35 @@ impl BlockContext<'_> {
             for (f, d) in scale.iter_mut().zip(&diagonal[..own]) {
                 *f = -1.0 / d;
             }
-            for (u, &j) in self.order[..n].iter().enumerate() {
-                for (r, f) in scale[..own].iter().enumerate() {
-                    matrix[r * n + u] = h(j, r) * f;
+            // A tile of columns at a time: each column's rows are read contiguously from the
+            // node-major scratch, and each row of the tile is written as one run (column by
+            // column, every store went to another row: a tenth of the ship's time). The sum
+            // over the groups is the one `h` forms, in the same order.
+            let mut tile = [[0.0; ROW_BLOCK]; COLUMN_TILE];
+            for (c, columns) in self.order[..n].chunks(COLUMN_TILE).enumerate() {
+                for (values, &j) in tile.iter_mut().zip(columns) {
+                    let column = &scratch.double_layer[j * stride..(j + 1) * stride];
+                    let values = &mut values[..own];
+                    let w0 = weight(0);
+                    for (v, &d) in values.iter_mut().zip(&column[..own]) {
+                        *v = w0 * d;
+                    }
+                    for g in 1..groups {
+                        let w = weight(g);
+                        let group = &column[g * ROW_BLOCK..g * ROW_BLOCK + own];
+                        for (v, &d) in values.iter_mut().zip(group) {
+                            *v += w * d;
+                        }
+                    }
+                    for (v, f) in values.iter_mut().zip(&scale[..own]) {
+                        *v *= f;
+                    }
+                }
+                let u0 = c * COLUMN_TILE;
+                for (r, out) in matrix.chunks_exact_mut(n).take(own).enumerate() {
+                    for (o, values) in out[u0..u0 + columns.len()].iter_mut().zip(&tile) {
+                        *o = values[r];
+                    }
                 }
             }
             for r in 0..own {
@@ -901,13 +974,14 @@ pub(super) fn element_integrals(
         None if distance2 >= NEAR_RATIO * NEAR_RATIO * size2 => {
             row.add(e.nodes, SAME_CORNERS, &disc.near[index], y, sign)
         }
-        None => subdivide(disc, e, y, sign, [0.0, 0.0, 1.0], 0, &mut row),
+        None => subdivide(disc, e, y, sign, &mut row),
     }
     contract_near(rhs, 1, &mut moments, &disc.corner_modes[index], &all);
 }
 
 /// Adds the integrals over element `index` whose corner `corner` is the source point `y`:
 /// Duffy from that corner (a triangle's collapsed corner is first renumbered to corner 0).
+#[inline(always)]
 fn singular(
     disc: &Discretization,
     index: usize,
