@@ -6,9 +6,9 @@
 //! file's bytes, and the digest of what else determines A ([`a_sha256`]: the BEM's options and
 //! the code that computes A, digested by `build.rs` when wetmodes is built).
 //! [`BakedAddedMass::read`] refuses a file that does not match the bundled model, this wetmodes
-//! version, this build's BEM code with the FMU's BEM options, the model's density or its modes,
+//! version, this build's BEM code with the FMU's BEM options (its `resources/bem_options.json`), the model's density or its modes,
 //! or whose matrix is not a finite symmetric M×M matrix with a positive diagonal. The FMU's guid
-//! covers the file's bytes ([`crate::fmi::resources::guid_baked`]).
+//! covers the file's bytes ([`crate::fmi::resources::guid`]).
 //!
 //! Why a build-time digest rather than a format number to bump by hand: a constant is only as
 //! strict as the discipline of the people who change the BEM (a forgotten bump lets two builds
@@ -137,12 +137,14 @@ impl BakedAddedMass {
 
     /// Reads the baked file `file` (its bytes `bytes`) and checks that it belongs to `model`,
     /// read from the bytes `model_bytes`, to this wetmodes version and build, and to the BEM
-    /// options the FMU computes A with when it has no baked file ([`bem::Options::default`]).
+    /// `options` the FMU computes A with when it has no baked file (its
+    /// `resources/bem_options.json`, [`crate::fmi::bem_options`]).
     pub fn read(
         bytes: &[u8],
         file: &str,
         model: &Model,
         model_bytes: &[u8],
+        options: &bem::Options,
     ) -> Result<BakedAddedMass, BakedError> {
         let baked: BakedAddedMass =
             serde_json::from_slice(bytes).map_err(|error| BakedError::Parse {
@@ -166,7 +168,7 @@ impl BakedAddedMass {
                 baked.wetmodes_version
             )));
         }
-        let own = a_sha256(&bem::Options::default());
+        let own = a_sha256(options);
         if baked.a_sha256 != own {
             return Err(mismatch(format!(
                 "computed with BEM code or options of digest {} (a_sha256), this build's with \

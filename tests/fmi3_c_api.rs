@@ -8,9 +8,10 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 mod common;
+mod fmi_support;
 
 use wetmodes::example::bodies::floating_hemisphere_model;
-use wetmodes::fmi::resources::guid;
+use wetmodes::fmi::bem_options::BemOptions;
 use wetmodes::fmi3::types::Status;
 use wetmodes::fmi3::variables::Variable;
 use wetmodes::fmi3::*;
@@ -77,10 +78,13 @@ impl Fixture {
         let bytes = model.to_json();
         let dir = std::env::temp_dir().join(format!("wetmodes-fmi3-{tag}-{}", std::process::id()));
         let resources = dir.join("resources");
-        std::fs::create_dir_all(&resources).unwrap();
-        std::fs::write(resources.join("model.json"), bytes.as_bytes()).unwrap();
         Fixture {
-            token: guid(bytes.as_bytes()),
+            token: fmi_support::write_resources(
+                &resources,
+                bytes.as_bytes(),
+                &BemOptions::default(),
+                None,
+            ),
             resources: format!("{}/", resources.display()),
             uri: format!("file://{}", resources.display()),
             dir,

@@ -13,10 +13,13 @@ use std::sync::Mutex;
 
 use nalgebra::{DMatrix, DVector};
 use wetmodes::example::bodies::floating_hemisphere_model;
-use wetmodes::fmi::resources::{guid, resource_folder};
+use wetmodes::fmi::bem_options::BemOptions;
+use wetmodes::fmi::resources::resource_folder;
 use wetmodes::fmi::variables::{Layout, Variable};
 use wetmodes::fmi2::types::{CallbackFunctions, CallbackLogger, Status};
 use wetmodes::fmi2::*;
+
+mod fmi_support;
 
 /// The messages one instance logged, as "status|category|text".
 type Log = Mutex<Vec<String>>;
@@ -75,10 +78,9 @@ impl Fixture {
     fn new(tag: &str, bytes: &[u8]) -> Fixture {
         let dir = std::env::temp_dir().join(format!("wetmodes-fmi-{tag}-{}", std::process::id()));
         let resources = dir.join("resources");
-        std::fs::create_dir_all(&resources).unwrap();
-        std::fs::write(resources.join("model.json"), bytes).unwrap();
+        let guid = fmi_support::write_resources(&resources, bytes, &BemOptions::default(), None);
         Fixture {
-            guid: guid(bytes),
+            guid,
             uri: format!("file://{}", resources.display()),
             dir,
         }

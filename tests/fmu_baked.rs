@@ -7,22 +7,23 @@
 //! Each test uses its own model (another density), so that the process's cache of added masses,
 //! keyed by the guid, does not carry one test's result into another.
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::CString;
 use std::io::Read;
 use std::path::PathBuf;
-use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
 use wetmodes::baked::BakedAddedMass;
 use wetmodes::example::bodies::floating_hemisphere_model;
-use wetmodes::fmi::resources::{BAKED_FILE, guid, guid_baked, load_model_from_folder};
+use wetmodes::fmi::bem_options::BemOptions;
+use wetmodes::fmi::resources::{BAKED_FILE, guid, load_model_from_folder};
 use wetmodes::fmi::variables::{Layout, Variable};
 use wetmodes::fmi2::types::Status;
 use wetmodes::fmi2::*;
 use wetmodes::model::Model;
 
 mod fmi_support;
-use fmi_support::{Log, callbacks, new_log};
+use fmi_support::{
+    Log, callbacks, fmi3_added_mass, instantiate_fmi3, new_log, texts, write_resources,
+};
 
 /// The messages one instance logged, as "status|text".
 fn logged(log: &Log) -> String {
@@ -49,7 +50,18 @@ fn bake(bytes: &[u8]) -> BakedAddedMass {
     BakedAddedMass::compute(&model, bytes, &wetmodes::bem::Options::default()).unwrap()
 }
 
-/// A temporary resources folder with model.json and, if given, added_mass.json.
+/// The guid of an FMU of the model file `model` with the default BEM options and the baked
+/// file `baked`.
+fn guid_baked(model: &[u8], baked: &[u8]) -> String {
+    guid(
+        model,
+        BemOptions::default().to_json().as_bytes(),
+        Some(baked),
+    )
+}
+
+/// A temporary resources folder with model.json, the default BEM options and, if given,
+/// added_mass.json.
 struct Fixture {
     dir: PathBuf,
     resources: PathBuf,
@@ -59,11 +71,7 @@ impl Fixture {
     fn new(tag: &str, model: &[u8], baked: Option<&[u8]>) -> Fixture {
         let dir = std::env::temp_dir().join(format!("wetmodes-baked-{tag}-{}", std::process::id()));
         let resources = dir.join("resources");
-        std::fs::create_dir_all(&resources).unwrap();
-        std::fs::write(resources.join("model.json"), model).unwrap();
-        if let Some(baked) = baked {
-            std::fs::write(resources.join(BAKED_FILE), baked).unwrap();
-        }
+        write_resources(&resources, model, &BemOptions::default(), baked);
         Fixture { dir, resources }
     }
 
@@ -136,7 +144,10 @@ fn a_baked_fmu_gives_the_outputs_of_an_unbaked_one_without_the_bem() {
     let with_bake = Fixture::new("baked", &bytes, Some(&baked));
     for rho in [1025.0, 1100.0] {
         let (log_plain, log_baked) = (new_log(), new_log());
-        let c = plain.instantiate(&guid(&bytes), log_plain);
+        let c = plain.instantiate(
+            &guid(&bytes, BemOptions::default().to_json().as_bytes(), None),
+            log_plain,
+        );
         assert!(!c.is_null(), "{}", logged(log_plain));
         let expected = initialized_outputs(c, rho);
         let c = with_bake.instantiate(&guid_baked(&bytes, &baked), log_baked);
@@ -202,8 +213,15 @@ fn the_checks_of_a_baked_file() {
     let bytes = model_bytes(1015.0);
     let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), "m").unwrap();
     let baked = bake(&bytes);
+    let defaults = wetmodes::bem::Options::default();
     let read = |b: &BakedAddedMass| {
-        BakedAddedMass::read(b.to_json().as_bytes(), "x/added_mass.json", &model, &bytes)
+        BakedAddedMass::read(
+            b.to_json().as_bytes(),
+            "x/added_mass.json",
+            &model,
+            &bytes,
+            &defaults,
+        )
     };
     assert_eq!(read(&baked).unwrap(), baked);
     type Change = Box<dyn Fn(&mut BakedAddedMass)>;
@@ -239,7 +257,8 @@ fn the_checks_of_a_baked_file() {
             "{error}"
         );
     }
-    let error = BakedAddedMass::read(b"{}", "x/added_mass.json", &model, &bytes).unwrap_err();
+    let error =
+        BakedAddedMass::read(b"{}", "x/added_mass.json", &model, &bytes, &defaults).unwrap_err();
     assert!(
         error.to_string().contains("not a baked added mass"),
         "{error}"
@@ -289,60 +308,14 @@ fn a_baked_file_of_another_build_or_other_bem_options_is_refused() {
 /// instance's A.
 #[test]
 fn fmi3_takes_the_baked_added_mass() {
-    use wetmodes::fmi3::types::Status as Status3;
-    use wetmodes::fmi3::variables::Variable as Variable3;
-    use wetmodes::fmi3::*;
-    type Log3 = Mutex<Vec<String>>;
-    extern "C" fn capture3(
-        env: *mut c_void,
-        _status: c_int,
-        _category: *const c_char,
-        text: *const c_char,
-    ) {
-        // SAFETY: env is the &Log3 the test passed; text is a valid C string for the call.
-        unsafe {
-            let log = &*(env as *const Log3);
-            log.lock()
-                .unwrap()
-                .push(CStr::from_ptr(text).to_string_lossy().into_owned());
-        }
-    }
     let bytes = model_bytes(1010.0);
     let baked = bake(&bytes).to_json().into_bytes();
     let fixture = Fixture::new("fmi3", &bytes, Some(&baked));
-    let token = CString::new(guid_baked(&bytes, &baked)).unwrap();
-    let resources = CString::new(format!("{}/", fixture.resources.display())).unwrap();
-    let name = CString::new("hull").unwrap();
-    let log: &'static Log3 = Box::leak(Box::new(Mutex::new(Vec::new())));
-    let n = M * M;
-    let mut a = vec![0.0; n];
-    // SAFETY: valid C strings, callback and arrays for the calls; the instance is freed once.
-    unsafe {
-        let c = fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            token.as_ptr(),
-            resources.as_ptr(),
-            0,
-            1,
-            0,
-            0,
-            null(),
-            0,
-            log as *const Log3 as *mut c_void,
-            Some(capture3),
-            null_mut(),
-        );
-        assert!(!c.is_null(), "{:?}", log.lock().unwrap());
-        assert_eq!(
-            fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0),
-            Status3::Ok
-        );
-        assert_eq!(fmi3ExitInitializationMode(c), Status3::Ok);
-        let vr = Variable3::AddedMass.value_reference();
-        assert_eq!(fmi3GetFloat64(c, &vr, 1, a.as_mut_ptr(), n), Status3::Ok);
-        fmi3FreeInstance(c);
-    }
-    let text = log.lock().unwrap().join("\n");
+    let log = new_log();
+    let c = instantiate_fmi3(&fixture.resources, &guid_baked(&bytes, &baked), log);
+    assert!(!c.is_null(), "{}", texts(log));
+    let a = fmi3_added_mass(c);
+    let text = texts(log);
     assert!(
         text.contains("taken from the baked resources/added_mass.json"),
         "{text}"
@@ -440,7 +413,14 @@ fn bake_fmu_adds_the_file_and_the_guid_covers_it() {
                     xml.contains(&format!("\"{new_guid}\"")),
                     "version {version}"
                 );
-                assert!(!xml.contains(&guid(&bytes)), "version {version}");
+                assert!(
+                    !xml.contains(&guid(
+                        &bytes,
+                        BemOptions::default().to_json().as_bytes(),
+                        None
+                    )),
+                    "version {version}"
+                );
             } else {
                 assert_eq!(data, data0, "{name}");
             }

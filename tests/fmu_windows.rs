@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use wetmodes::example::bodies::floating_hemisphere_model;
-use wetmodes::fmi::resources::guid;
+use wetmodes::fmi::bem_options::BemOptions;
+use wetmodes::fmi::resources::{OPTIONS_FILE, guid};
 
 /// Agreement of the two libraries, relative to each output's largest magnitude over the run.
 /// Both run the same Rust code; they may differ in the C runtime's libm (glibc against
@@ -192,7 +193,8 @@ fn under_wine_like_linux(version: &Version) {
         std::fs::read(&dll).unwrap()
     );
     let resources = unpacked.join("resources");
-    let guid = guid(json.as_bytes());
+    let options = std::fs::read(resources.join(OPTIONS_FILE)).unwrap();
+    let guid = guid(json.as_bytes(), &options, None);
 
     let master_c =
         Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/{}.c", version.master));
@@ -298,6 +300,7 @@ fn the_fmu_holds_the_dll_as_binaries_win64_id_dll_and_only_when_given() {
         "hull_1",
         &so,
         Some(&dll),
+        &BemOptions::default(),
     )
     .unwrap();
     let names = entries(&both);
@@ -338,6 +341,7 @@ fn the_fmu_holds_the_dll_as_binaries_win64_id_dll_and_only_when_given() {
         "hull_1",
         &so,
         Some(&missing),
+        &BemOptions::default(),
     )
     .unwrap_err()
     .to_string();

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use wetmodes::example::bodies::floating_hemisphere_model;
+use wetmodes::fmi::bem_options::BemOptions;
 use wetmodes::model::{Invalid, Model, ModelErrorKind};
 use wetmodes::packaging::model_description;
 
@@ -84,7 +85,7 @@ fn model_description_escapes_markup_and_white_space() {
     m.description = "line one\n\tline two\r".to_string();
     m.modes[0].name = "P<1>&".to_string();
     let bytes = m.to_json();
-    let xml = model_description(&m, bytes.as_bytes(), "hemi");
+    let xml = model_description(&m, bytes.as_bytes(), &BemOptions::default(), "hemi");
     assert!(
         xml.contains(r#"modelName="a&lt;b&gt;&amp;&quot;c&apos;""#),
         "{xml}"

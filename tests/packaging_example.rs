@@ -6,6 +6,7 @@ mod common;
 
 use std::path::Path;
 
+use wetmodes::fmi::bem_options::BemOptions;
 use wetmodes::packaging::{FmiVersion, model_description, write_fmu};
 
 #[test]
@@ -16,7 +17,7 @@ fn checked_in_model_descriptions_are_up_to_date() {
     for condition in ["full-load", "ballast"] {
         // The same generator invocation as build/package-example.sh.
         let (id, json, bytes, model) = common::bundled_ship(&dir, condition);
-        let generated = model_description(&model, &bytes, &id);
+        let generated = model_description(&model, &bytes, &BemOptions::default(), &id);
         let file = root.join("modelDescription").join(format!("{id}.xml"));
         let checked_in = std::fs::read_to_string(&file).unwrap_or_default();
         assert!(

@@ -9,6 +9,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
+use wetmodes::fmi::bem_options::BemOptions;
 use wetmodes::fmi::resources::guid;
 use wetmodes::packaging::fmi3::model_description;
 use wetmodes::packaging::{FmiVersion, write_fmu};
@@ -21,7 +22,7 @@ fn checked_in_fmi3_model_descriptions_are_up_to_date() {
     for condition in ["full-load", "ballast"] {
         // The same generator invocation as build/package-example.sh.
         let (id, json, bytes, model) = common::bundled_ship(&dir, condition);
-        let generated = model_description(&model, &bytes, &id);
+        let generated = model_description(&model, &bytes, &BemOptions::default(), &id);
         let file = root
             .join("modelDescription")
             .join("fmi3")
@@ -33,7 +34,10 @@ fn checked_in_fmi3_model_descriptions_are_up_to_date() {
             file.display()
         );
         let m = model.mode_count();
-        assert!(generated.contains(&format!("instantiationToken=\"{}\"", guid(&bytes))));
+        assert!(generated.contains(&format!(
+            "instantiationToken=\"{}\"",
+            guid(&bytes, BemOptions::default().to_json().as_bytes(), None)
+        )));
         assert!(generated.contains(&format!("<Dimension start=\"{m}\"/>")));
 
         let library = dir.join("libstand-in.so");
@@ -50,6 +54,7 @@ fn checked_in_fmi3_model_descriptions_are_up_to_date() {
             [
                 format!("binaries/x86_64-linux/{id}.so"),
                 "modelDescription.xml".to_string(),
+                "resources/bem_options.json".to_string(),
                 "resources/model.json".to_string()
             ]
         );
@@ -150,6 +155,7 @@ fn the_fmi3_archive_holds_the_dll_as_binaries_x86_64_windows() {
         "h",
         &so,
         Some(&dll),
+        &BemOptions::default(),
     )
     .unwrap();
     let cli = dir.join("h.fmu");
@@ -179,7 +185,8 @@ fn the_fmi3_archive_holds_the_dll_as_binaries_x86_64_windows() {
                 "modelDescription.xml",
                 "binaries/x86_64-linux/h.so",
                 "binaries/x86_64-windows/h.dll",
-                "resources/model.json"
+                "resources/model.json",
+                "resources/bem_options.json"
             ]
         );
         assert_eq!(entries[1].1, b"linux library");
@@ -193,6 +200,7 @@ fn the_fmi3_archive_holds_the_dll_as_binaries_x86_64_windows() {
         "h",
         &so,
         Some(&dir.join("missing.dll")),
+        &BemOptions::default(),
     )
     .unwrap_err()
     .to_string();

@@ -4,6 +4,7 @@ use std::io::Read;
 use std::path::PathBuf;
 
 use wetmodes::example::bodies::floating_hemisphere_model;
+use wetmodes::fmi::bem_options::BemOptions;
 use wetmodes::fmi::resources::guid;
 use wetmodes::fmi::variables::Layout;
 use wetmodes::model::Model;
@@ -42,7 +43,8 @@ fn archive_holds_the_description_the_library_and_the_exact_model_bytes() {
         [
             "modelDescription.xml",
             "binaries/linux64/hemi_fmu.so",
-            "resources/model.json"
+            "resources/model.json",
+            "resources/bem_options.json"
         ]
     );
     let mut read = |name: &str| {
@@ -62,7 +64,10 @@ fn archive_holds_the_description_the_library_and_the_exact_model_bytes() {
         std::fs::read(&library).unwrap()
     );
     let xml = String::from_utf8(read("modelDescription.xml")).unwrap();
-    assert!(xml.contains(&format!("guid=\"{}\"", guid(&bytes))));
+    assert!(xml.contains(&format!(
+        "guid=\"{}\"",
+        guid(&bytes, BemOptions::default().to_json().as_bytes(), None)
+    )));
     assert!(xml.contains("modelIdentifier=\"hemi_fmu\""));
     assert!(xml.contains("fmiVersion=\"2.0\""));
     let _ = std::fs::remove_dir_all(dir);
@@ -72,7 +77,7 @@ fn archive_holds_the_description_the_library_and_the_exact_model_bytes() {
 fn model_description_lists_every_variable_once_with_its_structure() {
     let bytes = hemisphere_bytes();
     let model = Model::from_json(std::str::from_utf8(&bytes).unwrap(), "hemi").unwrap();
-    let xml = model_description(&model, &bytes, "hemi");
+    let xml = model_description(&model, &bytes, &BemOptions::default(), "hemi");
     let m = model.mode_count();
     assert_eq!(
         xml.matches("<ScalarVariable ").count(),
@@ -140,6 +145,7 @@ fn bad_identifier_missing_library_and_bad_model_are_errors_naming_the_item() {
         "ok",
         &linux,
         Some(&dll),
+        &BemOptions::default(),
     )
     .unwrap_err()
     .to_string();

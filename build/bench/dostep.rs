@@ -22,23 +22,31 @@ use std::time::Instant;
 use wetmodes::baked::BakedAddedMass;
 use wetmodes::example::bodies::floating_hemisphere_model;
 use wetmodes::example::container_ship::{self, Condition, MeshDensity};
-use wetmodes::fmi::resources::{BAKED_FILE, guid, guid_baked};
+use wetmodes::fmi::bem_options::BemOptions;
+use wetmodes::fmi::resources::{BAKED_FILE, OPTIONS_FILE, guid};
 use wetmodes::fmi::variables::{Causality, Layout, Variable};
 use wetmodes::fmi2::types::{CallbackFunctions, Status};
 use wetmodes::fmi2::*;
 
-/// Writes `bytes` as resources/model.json under a fresh temporary folder; returns the URI.
+/// Writes `bytes` as resources/model.json, with the default BEM options, under a fresh temporary
+/// folder; returns the URI.
 fn resources(tag: &str, bytes: &[u8]) -> (PathBuf, String) {
     let dir = std::env::temp_dir().join(format!("wetmodes-bench-{tag}-{}", std::process::id()));
     let res = dir.join("resources");
     std::fs::create_dir_all(&res).expect("temporary folder");
     std::fs::write(res.join("model.json"), bytes).expect("model file");
+    std::fs::write(res.join(OPTIONS_FILE), default_options()).expect("options file");
     (dir, format!("file://{}", res.display()))
 }
 
 /// Instantiates and initializes; returns the instance and the seconds it took.
 fn start(bytes: &[u8], uri: &str) -> (Component, f64) {
-    start_with(&guid(bytes), uri)
+    start_with(&guid(bytes, default_options().as_bytes(), None), uri)
+}
+
+/// The text of the default BEM options, as [`resources`] writes them.
+fn default_options() -> String {
+    BemOptions::default().to_json()
 }
 
 /// [`start`] with the guid given (a baked FMU's).
@@ -236,7 +244,10 @@ fn bench_initialization(path: &Path) {
         .to_json();
     let (dir, uri) = resources("baked", &bytes);
     std::fs::write(dir.join("resources").join(BAKED_FILE), &baked).expect("baked file");
-    let (c, seconds) = start_with(&guid_baked(&bytes, baked.as_bytes()), &uri);
+    let (c, seconds) = start_with(
+        &guid(&bytes, default_options().as_bytes(), Some(baked.as_bytes())),
+        &uri,
+    );
     println!(
         "{}: Instantiate..ExitInitializationMode {seconds:.3} s (baked FMU, first instance)",
         path.display()

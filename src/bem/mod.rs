@@ -22,6 +22,8 @@ mod quadrature;
 mod solve;
 mod symmetry;
 
+use std::fmt;
+use std::str::FromStr;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -85,6 +87,9 @@ pub enum Solver {
 /// and every test but tests/bem_hmatrix.rs stay dense.
 pub const COMPRESSION_UNKNOWNS: usize = 8_000;
 
+/// The iterative solvers' relative residual unless told otherwise ([`Options::default`]).
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-8;
+
 /// Options of [`generalized_added_mass`].
 #[derive(Clone)]
 pub struct Options {
@@ -112,7 +117,7 @@ impl Default for Options {
     fn default() -> Options {
         Options {
             solver: Solver::Iterative {
-                relative_tolerance: 1e-8,
+                relative_tolerance: DEFAULT_RELATIVE_TOLERANCE,
             },
             progress: None,
             steps: None,
@@ -121,6 +126,272 @@ impl Default for Options {
             edge_grading: Some(EdgeGrading::default()),
         }
     }
+}
+
+/// A textual BEM option that cannot be read: the text and what is wrong with it.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[error("`{text}`: {what}")]
+pub struct OptionTextError {
+    pub text: String,
+    pub what: String,
+}
+
+/// The items of an option's text `name[=value][,key=value]…`: the name, its value and the
+/// further `key=value` pairs.
+type OptionItems<'a> = (&'a str, Option<&'a str>, Vec<(&'a str, &'a str)>);
+
+/// Splits `text` into its [`OptionItems`]; `error` makes the error of a malformed item.
+fn option_items<'a>(
+    text: &'a str,
+    error: &dyn Fn(String) -> OptionTextError,
+) -> Result<OptionItems<'a>, OptionTextError> {
+    let mut items = text.split(',');
+    let first = items.next().unwrap_or_default();
+    let (name, value) = match first.split_once('=') {
+        Some((name, value)) => (name, Some(value)),
+        None => (first, None),
+    };
+    let pairs = items
+        .map(|item| {
+            item.split_once('=')
+                .ok_or_else(|| error(format!("`{item}` is not key=value")))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok((name, value, pairs))
+}
+
+/// `value` read as a number for `what`, which must satisfy `valid` (described by `range`).
+fn option_number<T: FromStr>(
+    value: &str,
+    what: &str,
+    range: &str,
+    valid: impl Fn(&T) -> bool,
+    error: &dyn Fn(String) -> OptionTextError,
+) -> Result<T, OptionTextError> {
+    value
+        .parse::<T>()
+        .ok()
+        .filter(valid)
+        .ok_or_else(|| error(format!("{what} `{value}` is not {range}")))
+}
+
+/// The relative tolerance of a solver's text: in (0, 1).
+fn option_tolerance(
+    value: &str,
+    what: &str,
+    error: &dyn Fn(String) -> OptionTextError,
+) -> Result<f64, OptionTextError> {
+    option_number(
+        value,
+        what,
+        "a number in (0, 1)",
+        |t| *t > 0.0 && *t < 1.0,
+        error,
+    )
+}
+
+impl FromStr for Solver {
+    type Err = OptionTextError;
+
+    /// `lu` ([`Solver::DenseLu`]), `iterative[=T]` ([`Solver::Iterative`], T the relative
+    /// tolerance, 1e-8 unless given) or `compressed[=T][,aca=E]` ([`Solver::Compressed`], the
+    /// cross approximation to E, [`DEFAULT_ACA_TOLERANCE`] unless given). The spelling of
+    /// `wetmodes analyze --solver` and of an FMU's `resources/bem_options.json`.
+    fn from_str(text: &str) -> Result<Solver, OptionTextError> {
+        let error = |what: String| OptionTextError {
+            text: text.to_string(),
+            what,
+        };
+        let (name, value, pairs) = option_items(text, &error)?;
+        let tolerance = |value: Option<&str>| match value {
+            Some(v) => option_tolerance(v, "the relative tolerance", &error),
+            None => Ok(DEFAULT_RELATIVE_TOLERANCE),
+        };
+        let solver = match (name, value) {
+            ("lu", None) => Solver::DenseLu,
+            ("iterative", value) => Solver::Iterative {
+                relative_tolerance: tolerance(value)?,
+            },
+            ("compressed", value) => Solver::Compressed {
+                relative_tolerance: tolerance(value)?,
+                aca_tolerance: DEFAULT_ACA_TOLERANCE,
+            },
+            _ => {
+                return Err(error(
+                    "expected lu, iterative[=T] or compressed[=T][,aca=E]".to_string(),
+                ));
+            }
+        };
+        let mut solver = solver;
+        for (key, value) in pairs {
+            match (&mut solver, key) {
+                (Solver::Compressed { aca_tolerance, .. }, "aca") => {
+                    *aca_tolerance =
+                        option_tolerance(value, "the cross approximation's tolerance", &error)?;
+                }
+                _ => return Err(error(format!("`{key}` is not a setting of `{name}`"))),
+            }
+        }
+        Ok(solver)
+    }
+}
+
+impl fmt::Display for Solver {
+    /// The text [`Solver::from_str`] reads back to the same solver (tolerances written in full).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Solver::DenseLu => write!(f, "lu"),
+            Solver::Iterative { relative_tolerance } => {
+                write!(f, "iterative={relative_tolerance:e}")
+            }
+            Solver::Compressed {
+                relative_tolerance,
+                aca_tolerance,
+            } => write!(f, "compressed={relative_tolerance:e},aca={aca_tolerance:e}"),
+        }
+    }
+}
+
+impl FromStr for EdgeGrading {
+    type Err = OptionTextError;
+
+    /// `PROFILE[,angle=DEG][,waterline=on|off]` with PROFILE `fixed[=L]` ([`Profile::Fixed`],
+    /// L levels, 2 unless given) or `graded[=β][,band=R]` ([`Profile::Graded`], β > 1, 2 unless
+    /// given; R > 0, 1 unless given); the sharp-edge angle (0° < DEG < 180°) and the waterline
+    /// as in [`EdgeGrading::default`] unless given. The spelling of `wetmodes analyze
+    /// --edge-grading` and of an FMU's `resources/bem_options.json` (with `off` for no grading:
+    /// [`parse_edge_grading`]).
+    fn from_str(text: &str) -> Result<EdgeGrading, OptionTextError> {
+        let error = |what: String| OptionTextError {
+            text: text.to_string(),
+            what,
+        };
+        let (name, value, pairs) = option_items(text, &error)?;
+        // One arm per profile: its name and its main setting, defaulted.
+        let profile = match name {
+            "fixed" => Profile::Fixed {
+                levels: value
+                    .map(|v| {
+                        option_number(
+                            v,
+                            "the level count",
+                            "a whole number ≥ 1",
+                            |l| *l >= 1,
+                            &error,
+                        )
+                    })
+                    .transpose()?
+                    .unwrap_or(2),
+            },
+            "graded" => Profile::Graded {
+                exponent: value
+                    .map(|v| {
+                        option_number(
+                            v,
+                            "the exponent β",
+                            "a number above 1",
+                            |b: &f64| *b > 1.0 && b.is_finite(),
+                            &error,
+                        )
+                    })
+                    .transpose()?
+                    .unwrap_or(2.0),
+                band: 1.0,
+            },
+            _ => {
+                return Err(error(
+                    "expected off, fixed[=L] or graded[=β] (then ,angle=DEG ,waterline=on|off \
+                     ,band=R)"
+                        .to_string(),
+                ));
+            }
+        };
+        let mut grading = EdgeGrading {
+            profile,
+            ..EdgeGrading::default()
+        };
+        for (key, value) in pairs {
+            match (key, &mut grading.profile) {
+                ("angle", _) => {
+                    grading.min_angle_deg = option_number(
+                        value,
+                        "the angle",
+                        "a number of degrees in (0, 180)",
+                        |a: &f64| *a > 0.0 && *a < 180.0,
+                        &error,
+                    )?;
+                }
+                ("waterline", _) => {
+                    grading.waterline = match value {
+                        "on" => true,
+                        "off" => false,
+                        _ => return Err(error(format!("waterline `{value}` is not on or off"))),
+                    };
+                }
+                ("band", Profile::Graded { band, .. }) => {
+                    *band = option_number(
+                        value,
+                        "the band",
+                        "a number above 0",
+                        |r: &f64| *r > 0.0 && r.is_finite(),
+                        &error,
+                    )?;
+                }
+                _ => return Err(error(format!("`{key}` is not a setting of `{name}`"))),
+            }
+        }
+        Ok(grading)
+    }
+}
+
+impl fmt::Display for EdgeGrading {
+    /// The shortest text [`EdgeGrading::from_str`] reads back to the same grading: the
+    /// settings that differ from the defaults only.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.profile {
+            Profile::Fixed { levels: 2 } => write!(f, "fixed")?,
+            Profile::Fixed { levels } => write!(f, "fixed={levels}")?,
+            Profile::Graded { exponent, band } => {
+                if exponent == 2.0 {
+                    write!(f, "graded")?;
+                } else {
+                    write!(f, "graded={exponent}")?;
+                }
+                if band != 1.0 {
+                    write!(f, ",band={band}")?;
+                }
+            }
+        }
+        let default = EdgeGrading::default();
+        if self.min_angle_deg != default.min_angle_deg {
+            write!(f, ",angle={}", self.min_angle_deg)?;
+        }
+        if self.waterline != default.waterline {
+            write!(
+                f,
+                ",waterline={}",
+                if self.waterline { "on" } else { "off" }
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The text of [`Options::edge_grading`]: `off` for `None`, else [`EdgeGrading`]'s.
+const NO_EDGE_GRADING: &str = "off";
+
+/// Reads [`Options::edge_grading`] from its text: `off` (none) or [`EdgeGrading::from_str`].
+pub fn parse_edge_grading(text: &str) -> Result<Option<EdgeGrading>, OptionTextError> {
+    if text == NO_EDGE_GRADING {
+        Ok(None)
+    } else {
+        text.parse().map(Some)
+    }
+}
+
+/// The text [`parse_edge_grading`] reads back to `grading`.
+pub fn edge_grading_text(grading: Option<&EdgeGrading>) -> String {
+    grading.map_or_else(|| NO_EDGE_GRADING.to_string(), EdgeGrading::to_string)
 }
 
 /// Wall-clock times of the phases of a BEM solution, in s.

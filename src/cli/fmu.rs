@@ -1,5 +1,5 @@
 //! `wetmodes fmu MODEL.json -o NAME.fmu [--fmi-version 2|3] [--model-identifier ID] [--library PATH]
-//! [--windows-library PATH] [--bake]`.
+//! [--windows-library PATH] [--solver S] [--tolerance T] [--edge-grading G] [--bake]`.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -7,8 +7,9 @@ use std::time::Instant;
 use anyhow::anyhow;
 
 use wetmodes::baked::BakedAddedMass;
+use wetmodes::fmi::bem_options::BemOptions;
 use wetmodes::model::Model;
-use wetmodes::{bem, packaging};
+use wetmodes::packaging;
 
 #[derive(clap::Args)]
 pub struct FmuArgs {
@@ -40,6 +41,14 @@ pub struct FmuArgs {
     /// the BEM. Without it, the FMU computes the added mass when it is initialized.
     #[arg(long)]
     bake: bool,
+    /// The BEM's solver for the FMU's added mass (computed at initialization, or now with
+    /// --bake), as for `wetmodes analyze`; written to the FMU's resources/bem_options.json.
+    #[command(flatten)]
+    solver: super::SolverArgs,
+    /// The BEM's grading for the FMU's added mass, as for `wetmodes analyze`; written to the
+    /// FMU's resources/bem_options.json.
+    #[command(flatten)]
+    edge_grading: super::EdgeGradingArgs,
 }
 
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
@@ -86,6 +95,11 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     // One DLL serves both versions: it exports the fmi2 and the fmi3 functions.
     let version = packaging::FmiVersion::from_number(args.fmi_version)
         .ok_or_else(|| anyhow!("--fmi-version {} is not 2 or 3", args.fmi_version))?;
+    let options = BemOptions {
+        solver: args.solver.solver()?,
+        edge_grading: args.edge_grading.option(),
+        ..BemOptions::default()
+    };
     packaging::write_fmu_for_platforms(
         version,
         &args.model,
@@ -93,6 +107,7 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         &identifier,
         &library,
         windows_library.as_deref(),
+        &options,
     )?;
     if args.bake {
         let bytes = std::fs::read(&args.model)
@@ -101,10 +116,10 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
             .map_err(|_| anyhow!("{}: not UTF-8 text", args.model.display()))?;
         let model = Model::from_json(text, &args.model.display().to_string())?;
         let started = Instant::now();
-        // The FMU's own options (the defaults, as an unbaked FMU computes A with): the FMU
-        // refuses a baked A of any other options (`baked::a_sha256`).
-        let options = super::progress::bem_options(bem::Options::default().solver);
-        let baked = BakedAddedMass::compute(&model, &bytes, &options)?;
+        // The FMU's own options, as written to its resources/bem_options.json: the FMU refuses
+        // a baked A of any other options (`baked::a_sha256`).
+        let bem_options = options.applied_to(super::progress::bem_options(options.solver));
+        let baked = BakedAddedMass::compute(&model, &bytes, &bem_options)?;
         let guid = packaging::bake::bake_fmu(&args.output, &baked)?;
         eprintln!(
             "wetmodes: baked the added mass into {} in {:.2} s (guid {guid})",

@@ -35,14 +35,8 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
-        /// Linear solver: `iterative` (GMRES, all modes together; systems of more than 8 000
-        /// unknowns compressed), `compressed` (GMRES on the hierarchical-matrix system at any
-        /// size, cross approximation to 1e-5) or `lu` (dense LU, reference).
-        #[arg(long, value_enum, default_value_t = SolverChoice::Iterative)]
-        solver: SolverChoice,
-        /// Relative residual at which the iterative solver stops.
-        #[arg(long, default_value_t = 1e-8)]
-        tolerance: f64,
+        #[command(flatten)]
+        solver: SolverArgs,
         /// Also write the dry and wet modes and the potentials as VTK files (.vtu, .pvd) into DIR.
         #[arg(long, value_name = "DIR")]
         vtk: Option<PathBuf>,
@@ -103,13 +97,15 @@ enum Command {
     Plot(plot::PlotArgs),
 }
 
-/// The BEM's grading toward sharp edges, as `analyze`, `paper-tables` and `fmu --bake` take it.
+/// The BEM's grading toward sharp edges, as `analyze`, `paper-tables` and `fmu` take it.
 #[derive(Clone, Copy, Debug, clap::Args)]
 pub struct EdgeGradingArgs {
     /// How the BEM grades its panels toward sharp edges and the waterline, for the solution
     /// only (docs/method.md#sharp-edges-grading-toward-them): `off` (the model's panels as they
-    /// are), `fixed` (the panels next to an edge split at ¼ and ½, the default) or `graded`,
-    /// `graded=β` (a β-graded zone as deep as the draught, β = 2 unless given, β > 1).
+    /// are), `fixed` (the panels next to an edge split at ¼ and ½, the default; `fixed=L`: L
+    /// levels) or `graded`, `graded=β` (a β-graded zone as deep as the draught, β = 2 unless
+    /// given, β > 1), each optionally followed by `,angle=DEG` (a sharp edge's least angle, 30°)
+    /// and `,waterline=off`.
     #[arg(long, value_name = "PROFILE", default_value = "fixed", value_parser = parse_edge_grading)]
     edge_grading: EdgeGradingChoice,
     /// The same as `--edge-grading off`.
@@ -121,35 +117,12 @@ pub struct EdgeGradingArgs {
 #[derive(Clone, Copy, Debug)]
 pub struct EdgeGradingChoice(pub Option<wetmodes::bem::EdgeGrading>);
 
+/// `--edge-grading`: the library's spelling ([`wetmodes::bem::parse_edge_grading`]), which an
+/// FMU's resources/bem_options.json shares.
 pub fn parse_edge_grading(text: &str) -> Result<EdgeGradingChoice, String> {
-    use wetmodes::bem::{EdgeGrading, Profile};
-    let with = |profile| {
-        Some(EdgeGrading {
-            profile,
-            ..EdgeGrading::default()
-        })
-    };
-    let grading = match text {
-        "off" => None,
-        "fixed" => with(Profile::Fixed { levels: 2 }),
-        "graded" => with(Profile::GRADED),
-        _ => {
-            let beta = text
-                .strip_prefix("graded=")
-                .ok_or_else(|| format!("`{text}`: expected off, fixed, graded or graded=β"))?;
-            let exponent: f64 = beta
-                .parse()
-                .map_err(|_| format!("`{text}`: the exponent β `{beta}` is not a number"))?;
-            if !(exponent > 1.0 && exponent.is_finite()) {
-                return Err(format!("`{text}`: the exponent β must be above 1"));
-            }
-            with(Profile::Graded {
-                exponent,
-                band: 1.0,
-            })
-        }
-    };
-    Ok(EdgeGradingChoice(grading))
+    wetmodes::bem::parse_edge_grading(text)
+        .map(EdgeGradingChoice)
+        .map_err(|e| e.to_string())
 }
 
 impl EdgeGradingArgs {
@@ -163,22 +136,61 @@ impl EdgeGradingArgs {
     }
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum SolverChoice {
-    Iterative,
-    Compressed,
-    Lu,
+/// The BEM's linear solver, as `analyze` and `fmu` take it.
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub struct SolverArgs {
+    /// Linear solver: `iterative` (GMRES, all modes together; systems of more than 8 000
+    /// unknowns compressed), `compressed` (GMRES on the hierarchical-matrix system at any
+    /// size, cross approximation to 1e-5, `compressed=T,aca=E` to E) or `lu` (dense LU,
+    /// reference); `iterative=T`, `compressed=T`: GMRES to the relative residual T.
+    #[arg(long, default_value = "iterative", value_parser = parse_solver)]
+    solver: SolverChoice,
+    /// Relative residual at which the iterative solver stops (1e-8; the same as
+    /// `--solver iterative=T`).
+    #[arg(long)]
+    tolerance: Option<f64>,
 }
 
-impl SolverChoice {
-    fn with_tolerance(self, relative_tolerance: f64) -> wetmodes::bem::Solver {
-        match self {
-            SolverChoice::Iterative => wetmodes::bem::Solver::Iterative { relative_tolerance },
-            SolverChoice::Compressed => wetmodes::bem::Solver::Compressed {
-                relative_tolerance,
-                aca_tolerance: wetmodes::bem::DEFAULT_ACA_TOLERANCE,
-            },
-            SolverChoice::Lu => wetmodes::bem::Solver::DenseLu,
+/// A parsed `--solver` value and whether it gave the relative tolerance itself.
+#[derive(Clone, Copy, Debug)]
+pub struct SolverChoice {
+    solver: wetmodes::bem::Solver,
+    tolerance_given: bool,
+}
+
+/// `--solver`: the library's spelling (`FromStr` of [`wetmodes::bem::Solver`]), which an FMU's
+/// resources/bem_options.json shares.
+pub fn parse_solver(text: &str) -> Result<SolverChoice, String> {
+    Ok(SolverChoice {
+        solver: text
+            .parse()
+            .map_err(|e: wetmodes::bem::OptionTextError| e.to_string())?,
+        tolerance_given: text
+            .split(',')
+            .next()
+            .is_some_and(|name| name.contains('=')),
+    })
+}
+
+impl SolverArgs {
+    /// The BEM's `solver` option: `--solver` with `--tolerance`, if given.
+    pub fn solver(&self) -> anyhow::Result<wetmodes::bem::Solver> {
+        use wetmodes::bem::Solver;
+        let Some(tolerance) = self.tolerance else {
+            return Ok(self.solver.solver);
+        };
+        if self.solver.tolerance_given {
+            anyhow::bail!("--tolerance {tolerance:e} and a tolerance in --solver: give one");
+        }
+        match self.solver.solver {
+            Solver::DenseLu => anyhow::bail!("--tolerance {tolerance:e}: --solver lu has none"),
+            Solver::Iterative { .. } => Ok(Solver::Iterative {
+                relative_tolerance: tolerance,
+            }),
+            Solver::Compressed { aca_tolerance, .. } => Ok(Solver::Compressed {
+                relative_tolerance: tolerance,
+                aca_tolerance,
+            }),
         }
     }
 }
@@ -191,17 +203,18 @@ pub fn main() -> ExitCode {
             model,
             json,
             solver,
-            tolerance,
             vtk,
             wamit,
             edge_grading,
-        } => analyze::run(
-            &model,
-            json,
-            solver.with_tolerance(tolerance),
-            edge_grading.option(),
-            &analyze::Outputs { vtk, wamit },
-        ),
+        } => solver.solver().and_then(|solver| {
+            analyze::run(
+                &model,
+                json,
+                solver,
+                edge_grading.option(),
+                &analyze::Outputs { vtk, wamit },
+            )
+        }),
         Command::Example { example } => example::run(example),
         Command::PaperTables {
             mesh,

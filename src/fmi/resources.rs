@@ -8,6 +8,9 @@ use sha2::{Digest, Sha256};
 use crate::baked::BakedAddedMass;
 use crate::model::Model;
 
+use super::bem_options::BemOptions;
+pub use super::bem_options::OPTIONS_FILE;
+
 /// Name of the model file in the FMU's `resources/` folder.
 pub const MODEL_FILE: &str = "model.json";
 
@@ -15,29 +18,27 @@ pub const MODEL_FILE: &str = "model.json";
 /// [`crate::baked`]).
 pub const BAKED_FILE: &str = "added_mass.json";
 
-/// The FMU guid of a bundled model file: the SHA-256 of the wetmodes version and the file's
-/// bytes, its first 16 bytes written as `{8-4-4-4-12}` hex digits. The shared library is generic,
-/// so fmi2Instantiate recomputes this from the bundled file and compares it with the master's.
-pub fn guid(model_bytes: &[u8]) -> String {
+/// The FMU guid of a bundled model file `model_bytes`, its BEM options file `options_bytes`
+/// ([`OPTIONS_FILE`]) and, if the FMU has one, its baked added mass `baked_bytes`
+/// ([`BAKED_FILE`]): the SHA-256 of the wetmodes version and of each file's name, length and
+/// bytes (so that no two sets of files share a digest), its first 16 bytes written as
+/// `{8-4-4-4-12}` hex digits. The shared library is generic, so fmi2Instantiate recomputes this
+/// from the bundled files and compares it with the master's.
+pub fn guid(model_bytes: &[u8], options_bytes: &[u8], baked_bytes: Option<&[u8]>) -> String {
     let mut hasher = Sha256::new();
     hasher.update(b"wetmodes ");
     hasher.update(env!("CARGO_PKG_VERSION").as_bytes());
     hasher.update(b"\n");
-    hasher.update(model_bytes);
-    guid_of(hasher)
-}
-
-/// The guid of an FMU with a baked added mass: as [`guid`], the baked file's bytes after the
-/// model's (with the model's length first, so that no two pairs of files share a digest).
-pub fn guid_baked(model_bytes: &[u8], baked_bytes: &[u8]) -> String {
-    let mut hasher = Sha256::new();
-    hasher.update(b"wetmodes ");
-    hasher.update(env!("CARGO_PKG_VERSION").as_bytes());
-    hasher.update(b"\nbaked ");
-    hasher.update(model_bytes.len().to_string().as_bytes());
-    hasher.update(b"\n");
-    hasher.update(model_bytes);
-    hasher.update(baked_bytes);
+    let files = [
+        (MODEL_FILE, Some(model_bytes)),
+        (OPTIONS_FILE, Some(options_bytes)),
+    ];
+    for (name, bytes) in files.into_iter().chain([(BAKED_FILE, baked_bytes)]) {
+        if let Some(bytes) = bytes {
+            hasher.update(format!("{name} {}\n", bytes.len()).as_bytes());
+            hasher.update(bytes);
+        }
+    }
     guid_of(hasher)
 }
 
@@ -129,14 +130,16 @@ fn percent_decode(text: &str) -> Result<String, String> {
     String::from_utf8(out).map_err(|_| format!("\"{text}\" does not decode to UTF-8"))
 }
 
-/// A bundled model, read and validated, with its guid.
+/// A bundled model, read and validated, with its BEM options and its guid.
 #[derive(Clone, Debug)]
 pub struct BundledModel {
     pub model: Model,
+    /// The BEM options of [`OPTIONS_FILE`], which A is computed with (or was, if baked).
+    pub options: BemOptions,
     pub guid: String,
     /// The file it was read from.
     pub path: PathBuf,
-    /// The baked added mass, checked against the model, if the FMU has one.
+    /// The baked added mass, checked against the model and the options, if the FMU has one.
     pub baked: Option<BakedAddedMass>,
 }
 
@@ -148,32 +151,48 @@ pub fn load_model(location: &str) -> Result<BundledModel, String> {
     load_model_from_folder(&folder)
 }
 
-/// Reads and validates `model.json` from the resource folder `folder`, a native path (FMI 3.0
-/// passes `resourcePath` so; FMI 2.0's URI is decoded by [`resource_folder`] first).
+/// Reads and validates `model.json` and [`OPTIONS_FILE`] (and [`BAKED_FILE`], if there is one)
+/// from the resource folder `folder`, a native path (FMI 3.0 passes `resourcePath` so; FMI 2.0's
+/// URI is decoded by [`resource_folder`] first).
 pub fn load_model_from_folder(folder: &Path) -> Result<BundledModel, String> {
     let path = folder.join(MODEL_FILE);
     let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let text =
         std::str::from_utf8(&bytes).map_err(|_| format!("{}: not UTF-8 text", path.display()))?;
     let model = Model::from_json(text, &path.display().to_string()).map_err(|e| e.to_string())?;
+    let options_path = folder.join(OPTIONS_FILE);
+    let options_bytes = std::fs::read(&options_path).map_err(|e| {
+        format!(
+            "cannot read {} (the BEM options this FMU computes its added mass with; `wetmodes \
+             fmu` writes them): {e}",
+            options_path.display()
+        )
+    })?;
+    let options = BemOptions::from_json(&options_bytes, &options_path.display().to_string())
+        .map_err(|e| e.to_string())?;
     let baked_path = folder.join(BAKED_FILE);
-    let (baked, guid) = match std::fs::read(&baked_path) {
-        Ok(baked_bytes) => {
-            let baked = BakedAddedMass::read(
-                &baked_bytes,
+    let baked_bytes = match std::fs::read(&baked_path) {
+        Ok(baked_bytes) => Some(baked_bytes),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(format!("cannot read {}: {e}", baked_path.display())),
+    };
+    let baked = baked_bytes
+        .as_deref()
+        .map(|baked_bytes| {
+            BakedAddedMass::read(
+                baked_bytes,
                 &baked_path.display().to_string(),
                 &model,
                 &bytes,
+                &options.applied_to(crate::bem::Options::default()),
             )
-            .map_err(|e| e.to_string())?;
-            (Some(baked), guid_baked(&bytes, &baked_bytes))
-        }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => (None, guid(&bytes)),
-        Err(e) => return Err(format!("cannot read {}: {e}", baked_path.display())),
-    };
+        })
+        .transpose()
+        .map_err(|e| e.to_string())?;
     Ok(BundledModel {
+        guid: guid(&bytes, &options_bytes, baked_bytes.as_deref()),
         model,
-        guid,
+        options,
         path,
         baked,
     })

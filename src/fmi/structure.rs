@@ -18,7 +18,7 @@ use super::resources::BundledModel;
 type Slot = Arc<Mutex<Option<Arc<Structure>>>>;
 
 /// Added mass per geometry, shared by every instance of the same FMU in the process (keyed by
-/// guid, which is a digest of the model file): a second instance or an fmi2Reset costs no BEM.
+/// guid, a digest of the model file, the BEM options and the baked file): a second instance or an fmi2Reset costs no BEM.
 static STRUCTURES: LazyLock<Mutex<HashMap<String, Slot>>> =
     LazyLock::new(|| Mutex::new(HashMap::new()));
 
@@ -93,15 +93,20 @@ pub(crate) fn shared_structure(
     }
     let threads = bem_threads(std::env::var(THREADS_VARIABLE).ok().as_deref())?;
     let model = &bundled.model;
-    // The BEM's default options, as `wetmodes analyze` uses them: the FMU's added mass is
-    // the one the analysis reports.
-    let defaults = bem::Options::default();
+    // The FMU's BEM options (resources/bem_options.json), as `wetmodes fmu` was given them:
+    // the FMU's added mass is the one `wetmodes analyze` reports with the same options.
     report(&format!(
-        "computing the generalized added mass of {} modes on {} panels ({:?}, {threads} \
-         threads; set {THREADS_VARIABLE} to change)",
+        "computing the generalized added mass of {} modes on {} panels (solver {}, edge \
+         grading {}, symmetry {}; {threads} threads, set {THREADS_VARIABLE} to change)",
         model.mode_count(),
         model.mesh.panels.len(),
-        defaults.solver
+        bundled.options.solver,
+        bem::edge_grading_text(bundled.options.edge_grading.as_ref()),
+        if bundled.options.use_symmetry {
+            "used"
+        } else {
+            "not used"
+        }
     ));
     let started = Instant::now();
     // The BEM may report from worker threads; only this (the master's) thread calls the
@@ -114,11 +119,11 @@ pub(crate) fn shared_structure(
     // The BEM runs on a pool of its own (WETMODES_THREADS, else as many threads as cores),
     // dropped when it is done: the master's process may use rayon's global pool for its own
     // work.
-    let options = bem::Options {
+    let options = bundled.options.applied_to(bem::Options {
         progress: Some(progress),
         threads,
-        ..defaults
-    };
+        ..bem::Options::default()
+    });
     let result = std::thread::scope(|scope| {
         let worker = scope.spawn(move || Structure::from_model(model, &options));
         for text in receiver {

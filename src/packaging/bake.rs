@@ -1,16 +1,19 @@
 //! `wetmodes fmu --bake`: an FMU archive (FMI 2.0 or 3.0, as [`super::write_fmu_for_platforms`]
 //! wrote it) with the baked added mass added as
-//! `resources/added_mass.json` ([`crate::baked`]). The guid (FMI 3.0: the instantiationToken)
-//! becomes [`guid_baked`] of the bundled model and the baked file, so that it covers both; every
-//! other entry is kept byte for byte.
+//! `resources/added_mass.json` ([`crate::baked`]). The baked data must have been computed from
+//! the archive's own model with its own BEM options (`resources/bem_options.json`). The guid
+//! (FMI 3.0: the instantiationToken) becomes [`guid`] of the bundled model, its options and the
+//! baked file, so that it covers all three; every other entry is kept byte for byte.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use crate::baked::BakedAddedMass;
-use crate::fmi::resources::{BAKED_FILE, MODEL_FILE, guid, guid_baked};
+use crate::baked::{BakedAddedMass, a_sha256};
+use crate::bem;
+use crate::fmi::bem_options::BemOptions;
+use crate::fmi::resources::{BAKED_FILE, MODEL_FILE, OPTIONS_FILE, guid};
 
 use super::build_archive;
 
@@ -37,7 +40,8 @@ pub enum BakeError {
 }
 
 /// Adds `baked` to the FMU `fmu` in place and sets its guid; returns the new guid. The baked
-/// data must have been computed from the archive's own `resources/model.json`.
+/// data must have been computed from the archive's own `resources/model.json` with its
+/// `resources/bem_options.json`.
 pub fn bake_fmu(fmu: &Path, baked: &BakedAddedMass) -> Result<String, BakeError> {
     let content = |what: String| BakeError::Content {
         path: fmu.to_path_buf(),
@@ -69,18 +73,33 @@ pub fn bake_fmu(fmu: &Path, baked: &BakedAddedMass) -> Result<String, BakeError>
     if entries.iter().any(|(name, _)| *name == baked_entry) {
         return Err(content(format!("already holds {baked_entry}")));
     }
-    let model_bytes = entries
-        .iter()
-        .find(|(name, _)| *name == model_entry)
-        .map(|(_, data)| data.clone())
-        .ok_or_else(|| content(format!("no {model_entry}")))?;
+    let bytes_of = |entry: &str| {
+        entries
+            .iter()
+            .find(|(name, _)| name == entry)
+            .map(|(_, data)| data.clone())
+            .ok_or_else(|| content(format!("no {entry}")))
+    };
+    let model_bytes = bytes_of(&model_entry)?;
+    let options_entry = format!("resources/{OPTIONS_FILE}");
+    let options_bytes = bytes_of(&options_entry)?;
     if baked.model_sha256 != crate::baked::sha256_hex(&model_bytes) {
         return Err(content(format!(
             "the baked added mass was computed for another model than its {model_entry}"
         )));
     }
+    let options = BemOptions::from_json(&options_bytes, &options_entry)
+        .map_err(|error| content(error.to_string()))?;
+    if baked.a_sha256 != a_sha256(&options.applied_to(bem::Options::default())) {
+        return Err(content(format!(
+            "the baked added mass was computed with other BEM options than its {options_entry}"
+        )));
+    }
     let baked_bytes = baked.to_json().into_bytes();
-    let (old, new) = (guid(&model_bytes), guid_baked(&model_bytes, &baked_bytes));
+    let (old, new) = (
+        guid(&model_bytes, &options_bytes, None),
+        guid(&model_bytes, &options_bytes, Some(&baked_bytes)),
+    );
     let description = entries
         .iter_mut()
         .find(|(name, _)| name == "modelDescription.xml")

@@ -6,12 +6,13 @@
 #![allow(dead_code)]
 
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::ptr::null_mut;
 use std::sync::Mutex;
 
 use wetmodes::example::bodies::floating_hemisphere_model;
-use wetmodes::fmi::resources::guid;
+use wetmodes::fmi::bem_options::{BemOptions, OPTIONS_FILE};
+use wetmodes::fmi::resources::{BAKED_FILE, MODEL_FILE, guid};
 use wetmodes::fmi::variables::{Layout, Variable};
 use wetmodes::fmi2::types::{CallbackFunctions, CallbackLogger, Status};
 use wetmodes::fmi2::*;
@@ -67,7 +68,26 @@ pub fn new_log() -> &'static Log {
     Box::leak(Box::new(Mutex::new(Vec::new())))
 }
 
-/// A temporary FMU folder with resources/model.json.
+/// Writes an FMU's resources into the folder `resources`: the model file `model`, the BEM
+/// `options` and, if given, the baked added mass `baked`, as `wetmodes fmu` packages them;
+/// returns their guid.
+pub fn write_resources(
+    resources: &Path,
+    model: &[u8],
+    options: &BemOptions,
+    baked: Option<&[u8]>,
+) -> String {
+    std::fs::create_dir_all(resources).unwrap();
+    let options = options.to_json();
+    std::fs::write(resources.join(MODEL_FILE), model).unwrap();
+    std::fs::write(resources.join(OPTIONS_FILE), &options).unwrap();
+    if let Some(baked) = baked {
+        std::fs::write(resources.join(BAKED_FILE), baked).unwrap();
+    }
+    guid(model, options.as_bytes(), baked)
+}
+
+/// A temporary FMU folder with resources/model.json and the default BEM options.
 pub struct Fixture {
     dir: PathBuf,
     pub guid: String,
@@ -79,10 +99,8 @@ impl Fixture {
         let dir =
             std::env::temp_dir().join(format!("wetmodes-reliab-{tag}-{}", std::process::id()));
         let resources = dir.join("resources");
-        std::fs::create_dir_all(&resources).unwrap();
-        std::fs::write(resources.join("model.json"), bytes).unwrap();
         Fixture {
-            guid: guid(bytes),
+            guid: write_resources(&resources, bytes, &BemOptions::default(), None),
             uri: format!("file://{}", resources.display()),
             dir,
         }
@@ -233,4 +251,77 @@ pub fn outputs() -> Vec<Variable> {
     (0..M)
         .flat_map(|i| [Variable::P(i), Variable::Pdot(i), Variable::Pddot(i)])
         .collect()
+}
+
+extern "C" fn capture3(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    text: *const c_char,
+) {
+    // SAFETY: env is the &Log the test passed; the strings are valid C strings for the call.
+    unsafe {
+        let log = &*(env as *const Log);
+        let category = CStr::from_ptr(category).to_string_lossy().into_owned();
+        let text = CStr::from_ptr(text).to_string_lossy().into_owned();
+        log.lock().unwrap().push((status, category, text));
+    }
+}
+
+/// fmi3InstantiateCoSimulation of the resources folder `resources` with the instantiation token
+/// `token`, logging on into `log` (NULL if refused).
+pub fn instantiate_fmi3(
+    resources: &Path,
+    token: &str,
+    log: &'static Log,
+) -> wetmodes::fmi3::InstanceHandle {
+    let name = CString::new("hull").unwrap();
+    let token = CString::new(token).unwrap();
+    let resources = CString::new(format!("{}/", resources.display())).unwrap();
+    // SAFETY: valid C strings and callback for the call.
+    unsafe {
+        wetmodes::fmi3::fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            0,
+            1,
+            0,
+            0,
+            std::ptr::null(),
+            0,
+            log as *const Log as *mut c_void,
+            Some(capture3),
+            null_mut(),
+        )
+    }
+}
+
+/// Initializes the FMI 3.0 instance `c` (at its parameters' start values), reads A (M×M, row by
+/// row) and frees the instance.
+pub fn fmi3_added_mass(c: wetmodes::fmi3::InstanceHandle) -> Vec<f64> {
+    use wetmodes::fmi3::types::Status as Status3;
+    use wetmodes::fmi3::variables::Variable as Variable3;
+    use wetmodes::fmi3::*;
+    let n = M * M;
+    let mut a = vec![0.0; n];
+    let vr = Variable3::AddedMass.value_reference();
+    // SAFETY: a live instance; an array of n values; the instance is freed once.
+    unsafe {
+        assert_eq!(
+            fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0),
+            Status3::Ok
+        );
+        assert_eq!(fmi3ExitInitializationMode(c), Status3::Ok);
+        assert_eq!(fmi3GetFloat64(c, &vr, 1, a.as_mut_ptr(), n), Status3::Ok);
+        fmi3FreeInstance(c);
+    }
+    a
+}
+
+/// The texts of every message in `log`, one a line.
+pub fn texts(log: &Log) -> String {
+    let entries = log.lock().unwrap();
+    let lines: Vec<&str> = entries.iter().map(|(_, _, text)| text.as_str()).collect();
+    lines.join("\n")
 }
