@@ -341,3 +341,141 @@ fn the_same_barge_in_mm_and_t_imports_to_the_same_model_in_si() {
     std::fs::remove_dir_all(&si_dir).ok();
     std::fs::remove_dir_all(&mm_dir).ok();
 }
+
+/// `--point NAME=NODE,radius=R` on an imported FE model: the point's rotation in each of the six
+/// rigid FE modes is the structure's rigid rotation ω (the least-squares rigid fit over every
+/// FE node), at a bilge corner of the barge (a one-sided 3-D patch of bottom, side and end) and
+/// at the side plating where a frame meets it; and a patch too small for a rotation is a typed
+/// error naming the point.
+///
+/// Tolerance: θ is linear in the translations and exact for a rigid motion, so θ − ω is the
+/// patch's spider of the residuals e_i of the global rigid fit (ccx's modes are rigid to the
+/// `.frd`'s six digits: asserted below 2e-5 of the largest displacement), bounded by
+/// ‖J⁻¹‖ Σ |r_i| |e_i| over the patch (J its polar inertia, r_i the arms); that bound is the
+/// tolerance, and it is asserted to be small against |ω| so that the test can fail. Measured:
+/// errors 0.4–2.8e-9 rad against |ω| of 4.8e-5 to 1.7e-3 rad, 1.3 to 7 times inside the bound
+/// (patches of 7 and 6 nodes).
+#[test]
+fn a_points_spider_gives_the_rigid_rotation_of_the_rigid_fe_modes() {
+    use wetmodes::import::NamedPoint;
+    use wetmodes::import::spider::{self, Spider, SpiderError};
+    let Some((dir, deck)) = run_ccx("spider", &BARGE) else {
+        return;
+    };
+    let (inp, frd_path) = paths(&dir);
+    let node_at = |x: [f64; 3]| *deck.nodes.iter().find(|(_, p)| **p == x).unwrap().0;
+    let points = [
+        ("bilge", node_at([20.0, -2.0, -2.0]), 1.5),
+        ("side", node_at([10.0, 2.0, 0.0]), 1.2),
+    ];
+    let opts = ImportOptions {
+        points: points
+            .iter()
+            .map(|&(name, node, radius)| NamedPoint {
+                name: name.to_string(),
+                node,
+                radius: Some(radius),
+            })
+            .collect(),
+        ..options()
+    };
+    let (model, _) = import::import(&inp, &frd_path, &opts).expect("import");
+    let (fe, _) = import::read_mesh(&inp).unwrap();
+    let results = frd::read(&frd_path).unwrap();
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let norm = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let centroid =
+        |x: &[[f64; 3]]| [0, 1, 2].map(|c| x.iter().map(|p| p[c]).sum::<f64>() / x.len() as f64);
+    let ids: Vec<u64> = deck.nodes.keys().copied().collect();
+    let x: Vec<[f64; 3]> = deck.nodes.values().copied().collect();
+    let whole = Spider::new("every FE node", &x).unwrap();
+    let c = centroid(&x);
+    for (k, mode) in results.modes.iter().take(6).enumerate() {
+        assert!(mode.frequency_hz < 0.05, "FE mode {} is rigid", mode.number);
+        let u: Vec<[f64; 3]> = ids.iter().map(|id| mode.displacement[id]).collect();
+        let omega = whole.rotation(&u).unwrap();
+        let mean = centroid(&u);
+        let residual: std::collections::HashMap<u64, f64> = ids
+            .iter()
+            .zip(&x)
+            .zip(&u)
+            .map(|((&id, &p), &v)| (id, norm(sub(sub(v, mean), cross(omega, sub(p, c))))))
+            .collect();
+        let peak = u.iter().map(|&v| norm(v)).fold(0.0, f64::max);
+        let worst = residual.values().copied().fold(0.0, f64::max);
+        assert!(worst < 2e-5 * peak, "FE mode {} is not rigid", mode.number);
+        for (p, &(name, node, radius)) in points.iter().enumerate() {
+            let patch = spider::patch_nodes(&fe, node, radius);
+            let px: Vec<[f64; 3]> = patch.iter().map(|&id| fe.position(id).unwrap()).collect();
+            let pc = centroid(&px);
+            let mut j = nalgebra::Matrix3::<f64>::zeros();
+            for q in &px {
+                let r = nalgebra::Vector3::from(sub(*q, pc));
+                j += nalgebra::Matrix3::identity() * r.norm_squared() - r * r.transpose();
+            }
+            let smallest = j.symmetric_eigenvalues().min();
+            let leak: f64 = patch
+                .iter()
+                .zip(&px)
+                .map(|(id, q)| norm(sub(*q, pc)) * residual[id])
+                .sum();
+            let tolerance = leak / smallest;
+            let theta = model.points[p].rotation.as_ref().unwrap()[k];
+            let error = norm(sub(theta, omega));
+            eprintln!(
+                "FE mode {} at {name} ({} nodes): |ω| = {:.3e}, error {error:.2e}, tolerance \
+                 {tolerance:.2e}",
+                mode.number,
+                patch.len(),
+                norm(omega)
+            );
+            assert!(
+                tolerance < 1e-3 * norm(omega),
+                "{name}: a bound that cannot fail"
+            );
+            assert!(
+                error <= tolerance,
+                "FE mode {} at {name}: {theta:?} vs {omega:?}",
+                mode.number
+            );
+        }
+    }
+
+    // A radius below the node spacing leaves the node alone: no rotation, a typed error.
+    let tiny = node_at([10.0, 2.0, 0.0]);
+    let error = import::import(
+        &inp,
+        &frd_path,
+        &ImportOptions {
+            points: vec![NamedPoint {
+                name: "tiny".to_string(),
+                node: tiny,
+                radius: Some(0.1),
+            }],
+            ..options()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            error,
+            import::ImportError::PointRotation(SpiderError::TooFewNodes { nodes: 1, .. })
+        ),
+        "{error}"
+    );
+    let message = error.to_string();
+    assert!(
+        message.starts_with(&format!(
+            "--point tiny={tiny},radius=0.1: the patch of 1 shell node"
+        )),
+        "{message}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

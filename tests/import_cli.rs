@@ -43,7 +43,7 @@ fn import_prints_its_summary_and_writes_a_model_that_analyze_reads() {
         "--point",
         "bow=4",
         "--point",
-        "keel=1",
+        "keel=1,radius=1.5",
     ]);
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
@@ -68,6 +68,8 @@ fn import_prints_its_summary_and_writes_a_model_that_analyze_reads() {
     assert_eq!(model.fluid.free_surface_z, Some(-0.2));
     assert_eq!(model.points.len(), 2);
     assert_eq!(model.points[0].name, "bow");
+    // The .frd has no rotations: only the point given a spider radius has them.
+    assert_eq!(model.points[1].rotation.as_ref().map(Vec::len), Some(3));
     assert_eq!(model.points[0].shape.len(), 3);
     assert_eq!(model.points[0].rotation, None);
     assert!(
@@ -107,6 +109,21 @@ fn bad_input_is_an_error_on_stderr() {
     ]);
     assert!(!output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("is not NAME=NODE"));
+    let output = wetmodes(&[
+        "import",
+        "a.inp",
+        "b.frd",
+        "-o",
+        "c.json",
+        "--point",
+        "keel=1,radius=-1",
+    ]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("\"keel=1,radius=-1\": the radius \"-1\" is not a length above 0"),
+        "{stderr}"
+    );
 }
 
 #[test]

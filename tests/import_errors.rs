@@ -302,7 +302,11 @@ fn unknown_sets_formats_points_and_mode_ranges() {
         "point",
         "",
         &ImportOptions {
-            points: vec![("bridge".to_string(), 4242)],
+            points: vec![wetmodes::import::NamedPoint {
+                name: "bridge".to_string(),
+                node: 4242,
+                radius: None,
+            }],
             ..wetted("HULL")
         },
     );

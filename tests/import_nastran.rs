@@ -217,7 +217,13 @@ fn every_field_format_with_a_cylindrical_cp_and_cd_gives_the_basic_model() {
         wetted: Some("1".to_string()),
         free_surface_z: 0.4,
         keep_rigid: true,
-        points: vec![("end".to_string(), 1001), ("side".to_string(), 5)],
+        points: [("end", 1001), ("side", 5)]
+            .map(|(name, node)| wetmodes::import::NamedPoint {
+                name: name.to_string(),
+                node,
+                radius: None,
+            })
+            .to_vec(),
         ..ImportOptions::default()
     };
     let basic_bdf = write(&dir, "basic.bdf", &basic_bulk());

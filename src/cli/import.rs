@@ -53,8 +53,11 @@ pub struct ImportArgs {
     #[arg(long, default_value_t = 0.01)]
     map_tolerance: f64,
     /// A named point NAME=NODE (FE node id) whose displacements go into the model; repeatable.
+    /// NAME=NODE,radius=R also gives it rotations: in each mode the least-squares rigid rotation
+    /// of every shell node within R (the FE model's length unit) of the node (RBE3; see
+    /// docs/fe-import.md#named-points).
     #[arg(long = "point", value_parser = parse_point)]
-    points: Vec<(String, u64)>,
+    points: Vec<import::NamedPoint>,
     /// Also write the whole FE surface the modes are taken from (the --wetted shells, all
     /// shells without it), with the kept FE modes, as VTK files (fe_NN.vtu, fe_modes.pvd) into
     /// DIR.
@@ -74,10 +77,27 @@ enum MassArg {
     T,
 }
 
-fn parse_point(text: &str) -> Result<(String, u64), String> {
-    let (name, node) = text
+fn parse_point(text: &str) -> Result<import::NamedPoint, String> {
+    let (name, rest) = text
         .split_once('=')
-        .ok_or_else(|| format!("\"{text}\" is not NAME=NODE"))?;
+        .ok_or_else(|| format!("\"{text}\" is not NAME=NODE or NAME=NODE,radius=R"))?;
+    let (node, radius) = match rest.split_once(',') {
+        Some((node, setting)) => {
+            let value = setting
+                .strip_prefix("radius=")
+                .ok_or_else(|| format!("\"{text}\": \"{setting}\" is not radius=R"))?;
+            let radius = value
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|r| *r > 0.0 && r.is_finite())
+                .ok_or_else(|| {
+                    format!("\"{text}\": the radius \"{value}\" is not a length above 0")
+                })?;
+            (node, Some(radius))
+        }
+        None => (rest, None),
+    };
     let node = node
         .trim()
         .parse()
@@ -85,7 +105,11 @@ fn parse_point(text: &str) -> Result<(String, u64), String> {
     if name.trim().is_empty() {
         return Err(format!("\"{text}\": the name is empty"));
     }
-    Ok((name.trim().to_string(), node))
+    Ok(import::NamedPoint {
+        name: name.trim().to_string(),
+        node,
+        radius,
+    })
 }
 
 pub fn run(args: &ImportArgs) -> anyhow::Result<()> {

@@ -39,8 +39,8 @@ pub use pipeline::{
     FeSurfaceModes, Imported, build_reporting, fe_surface, import_fe, import_reporting,
 };
 pub use pipeline::{
-    ImportError, ImportOptions, LengthUnit, MassUnit, ModeRange, Summary, build, import, read_mesh,
-    read_modes,
+    ImportError, ImportOptions, LengthUnit, MassUnit, ModeRange, NamedPoint, Summary, build,
+    import, read_mesh, read_modes,
 };
 pub use progress::{Step, Steps};
 

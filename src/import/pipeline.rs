@@ -7,9 +7,10 @@ use std::time::Instant;
 use super::mapping::{FeSurface, Target};
 use super::nastran::Frames;
 use super::progress::{self, Step, Steps};
+use super::spider::{self, Spider, SpiderError};
 use super::surface::{self, SourcePanel, SurfaceError};
 use super::{
-    ElementKind, FeElement, FeMesh, FeModes, ReadError, frd, gdf, gmsh, inp, nastran, punch,
+    ElementKind, FeElement, FeMesh, FeMode, FeModes, ReadError, frd, gdf, gmsh, inp, nastran, punch,
 };
 use crate::model::{DryMode, Fluid, Mesh, Model, ModelError, Point};
 
@@ -110,8 +111,22 @@ pub struct ImportOptions {
     /// Largest distance from a panel node to the FE surface, as a fraction of the size of the
     /// FE element it lands on.
     pub map_tolerance: f64,
-    /// Named points: (name, FE node id).
-    pub points: Vec<(String, u64)>,
+    /// Named points (`--point`).
+    pub points: Vec<NamedPoint>,
+}
+
+/// A named point of the imported model (`--point NAME=NODE[,radius=R]`): the FE node whose
+/// translations it takes in every kept mode, and where its rotations come from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedPoint {
+    pub name: String,
+    /// The FE node id.
+    pub node: u64,
+    /// With a radius R (the FE model's length unit), the point's rotation in each mode is the
+    /// least-squares rigid rotation of the patch of every shell node within R of the node
+    /// ([`super::spider`], RBE3), even where the results carry rotations. Without, the rotation
+    /// is the results' at the node where they carry it (a `.pch`), else the point has none.
+    pub radius: Option<f64>,
 }
 
 impl Default for ImportOptions {
@@ -250,6 +265,21 @@ pub enum ImportError {
         file: String,
         mode: u32,
     },
+    #[error(
+        "--point {name}={point},radius={radius}: {file} has no displacement at the patch's node \
+         {node} in FE mode {mode}"
+    )]
+    PatchWithoutDisplacement {
+        name: String,
+        point: u64,
+        radius: f64,
+        node: u64,
+        file: String,
+        mode: u32,
+    },
+    /// A point's patch cannot determine its rotation (the message names the point).
+    #[error(transparent)]
+    PointRotation(#[from] SpiderError),
     #[error("{0}")]
     Option(String),
     #[error(transparent)]
@@ -708,39 +738,8 @@ pub fn build_reporting(
 
     // Named points.
     let mut points = Vec::new();
-    for (name, id) in &options.points {
-        let position = fe
-            .position(*id)
-            .ok_or_else(|| ImportError::UnknownPointNode {
-                name: name.clone(),
-                node: *id,
-                file: fe.source.clone(),
-            })?;
-        let mut shape = Vec::new();
-        let mut rotation = Some(Vec::new());
-        for mode in &kept {
-            let u =
-                mode.displacement
-                    .get(id)
-                    .ok_or_else(|| ImportError::PointWithoutDisplacement {
-                        name: name.clone(),
-                        node: *id,
-                        file: fe_modes.source.clone(),
-                        mode: mode.number,
-                    })?;
-            shape.push(u.map(|x| x * length));
-            let r = mode.rotation.as_ref().and_then(|r| r.get(id));
-            match (&mut rotation, r) {
-                (Some(list), Some(r)) => list.push(*r),
-                _ => rotation = None,
-            }
-        }
-        points.push(Point {
-            name: name.clone(),
-            position: position.map(|x| x * length),
-            shape,
-            rotation,
-        });
+    for point in &options.points {
+        points.push(named_point(point, fe, fe_modes, &kept, length)?);
     }
 
     let mesh = Mesh {
@@ -783,4 +782,83 @@ pub fn build_reporting(
     )?
     .with_points(&format!("import of {}", fe.source), points)?;
     Ok((model, summary))
+}
+
+/// The model's point of `point` from the FE model `fe` and the kept modes `kept` of
+/// `fe_modes` (`length`: m per FE length unit): the node's translations, and its rotations from
+/// the spider of its patch if `point` has a radius, else from the results where they have them.
+fn named_point(
+    point: &NamedPoint,
+    fe: &FeMesh,
+    fe_modes: &FeModes,
+    kept: &[&FeMode],
+    length: f64,
+) -> Result<Point, ImportError> {
+    let NamedPoint { name, node, radius } = point;
+    let position = fe
+        .position(*node)
+        .ok_or_else(|| ImportError::UnknownPointNode {
+            name: name.clone(),
+            node: *node,
+            file: fe.source.clone(),
+        })?;
+    let displacement = |mode: &FeMode, id: u64| mode.displacement.get(&id).copied();
+    let mut shape = Vec::new();
+    for mode in kept {
+        let u = displacement(mode, *node).ok_or_else(|| ImportError::PointWithoutDisplacement {
+            name: name.clone(),
+            node: *node,
+            file: fe_modes.source.clone(),
+            mode: mode.number,
+        })?;
+        shape.push(u.map(|x| x * length));
+    }
+    let rotation = match radius {
+        Some(radius) => {
+            let nodes = spider::patch_nodes(fe, *node, *radius);
+            let positions: Vec<[f64; 3]> = nodes
+                .iter()
+                .map(|&id| fe.position(id).expect("patch nodes are the mesh's"))
+                .collect();
+            let patch = Spider::new(
+                &format!(
+                    "--point {name}={node},radius={radius}: the patch of {} shell node(s) within \
+                     {radius} of node {node}",
+                    nodes.len()
+                ),
+                &positions,
+            )?;
+            // θ = J⁻¹ Σ r × u is a ratio of lengths: the FE unit needs no conversion.
+            let mut rotations = Vec::new();
+            for mode in kept {
+                let u: Vec<[f64; 3]> = nodes
+                    .iter()
+                    .map(|&id| {
+                        displacement(mode, id).ok_or_else(|| {
+                            ImportError::PatchWithoutDisplacement {
+                                name: name.clone(),
+                                point: *node,
+                                radius: *radius,
+                                node: id,
+                                file: fe_modes.source.clone(),
+                                mode: mode.number,
+                            }
+                        })
+                    })
+                    .collect::<Result<_, _>>()?;
+                rotations.push(patch.rotation(&u)?);
+            }
+            Some(rotations)
+        }
+        None => kept
+            .iter()
+            .map(|mode| mode.rotation.as_ref().and_then(|r| r.get(node)).copied())
+            .collect(),
+    };
+    Ok(Point {
+        name: name.clone(),
+        position: position.map(|x| x * length),
+        shape,
+        rotation,
+    })
 }

@@ -28,8 +28,11 @@
 //! ([`SpiderError::Collinear`]), never a zero rotation. The check is on the ratio of J's
 //! smallest to largest eigenvalue, at least [`MIN_INERTIA_RATIO`].
 
+use std::collections::BTreeSet;
+
 use thiserror::Error;
 
+use super::FeMesh;
 use crate::geometry::{cross, sub};
 
 /// The least ratio of the smallest to the largest principal value of the patch's polar inertia
@@ -183,6 +186,25 @@ impl Spider {
     fn solve(&self, b: [f64; 3]) -> [f64; 3] {
         std::array::from_fn(|a| (0..3).map(|k| self.inverse[a][k] * b[k]).sum())
     }
+}
+
+/// The ids of the nodes of `fe`'s shells within `radius` (the mesh's length unit) of node
+/// `node`, the node itself included if it is a shell's, ascending (empty if `fe` has no such
+/// node): a point's patch, every node weighted equally.
+pub fn patch_nodes(fe: &FeMesh, node: u64, radius: f64) -> Vec<u64> {
+    let Some(centre) = fe.position(node) else {
+        return Vec::new();
+    };
+    let mut nodes = BTreeSet::new();
+    for element in fe.shells() {
+        for &id in &element.nodes {
+            let p = fe.position(id).expect("references are checked on reading");
+            if crate::geometry::distance(p, centre) <= radius {
+                nodes.insert(id);
+            }
+        }
+    }
+    nodes.into_iter().collect()
 }
 
 #[cfg(test)]

@@ -13,10 +13,10 @@
 //! right-handed small-rotation vector θ with u ≈ u₀ + θ × (x − x₀) on the patch, the same
 //! convention as the beam ship's section rotations ([`super::points`]).
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 
 use super::GenerateError;
-use crate::import::spider::{Spider, SpiderError};
+use crate::import::spider::{self, Spider, SpiderError};
 use crate::import::{FeMesh, FeModes};
 
 /// The radius of a point's patch in m: a machinery seating's or a bearing foundation's size,
@@ -33,21 +33,9 @@ pub struct Patch {
 }
 
 /// The ids of the nodes of `fe`'s shells within [`PATCH_RADIUS`] of node `node`, ascending
-/// (empty if `fe` has no such node).
+/// (empty if `fe` has no such node): [`spider::patch_nodes`].
 pub fn patch_nodes(fe: &FeMesh, node: u64) -> Vec<u64> {
-    let Some(centre) = fe.position(node) else {
-        return Vec::new();
-    };
-    let mut nodes = BTreeSet::new();
-    for element in fe.shells() {
-        for &id in &element.nodes {
-            let p = fe.position(id).expect("references are checked on reading");
-            if crate::geometry::distance(p, centre) <= PATCH_RADIUS {
-                nodes.insert(id);
-            }
-        }
-    }
-    nodes.into_iter().collect()
+    spider::patch_nodes(fe, node, PATCH_RADIUS)
 }
 
 /// The patch of the point `name` at node `node` of `fe`.
