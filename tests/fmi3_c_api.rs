@@ -3,12 +3,12 @@
 //! (answered with fmi3Error and a logged reason), NULL pointers, a wrong instantiation token,
 //! FMU state round trips, variable dependencies and the unsupported functions.
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{CStr, CString, c_int, c_void};
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
 mod common;
 mod fmi_support;
+use fmi_support::{Log, capture3 as capture, new_log};
 
 use wetmodes::example::bodies::floating_hemisphere_model;
 use wetmodes::fmi::bem_options::BemOptions;
@@ -18,28 +18,6 @@ use wetmodes::fmi3::*;
 
 /// Modes of the test hemisphere.
 const M: usize = 2;
-
-/// The messages one instance logged, as (status, category, text).
-type Log = Mutex<Vec<(c_int, String, String)>>;
-
-extern "C" fn capture(
-    env: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    text: *const c_char,
-) {
-    // SAFETY: env is the &Log the test passed; the strings are valid C strings for the call.
-    unsafe {
-        let log = &*(env as *const Log);
-        let category = CStr::from_ptr(category).to_string_lossy().into_owned();
-        let text = CStr::from_ptr(text).to_string_lossy().into_owned();
-        log.lock().unwrap().push((status, category, text));
-    }
-}
-
-fn new_log() -> &'static Log {
-    Box::leak(Box::new(Mutex::new(Vec::new())))
-}
 
 /// The texts logged with a status of at least fmi3Error.
 fn errors(log: &Log) -> Vec<String> {

@@ -253,7 +253,8 @@ pub fn outputs() -> Vec<Variable> {
         .collect()
 }
 
-extern "C" fn capture3(
+/// An fmi3LogMessageCallback that records into the `Log` passed as the instance environment.
+pub extern "C" fn capture3(
     env: *mut c_void,
     status: c_int,
     category: *const c_char,
