@@ -322,3 +322,44 @@ macro_rules! forwarded {
     )*};
 }
 pub(crate) use forwarded;
+
+/// The guard of a version's instance type, written once for both versions: the version's
+/// `with_instance` over its handle type ([`with_instance`] with the handle's contract), the
+/// [`Guarded`] implementation of its instance (fatal after a caught panic, logged as the
+/// version's fatal error) and `null_argument` (the logged error of a NULL argument). Expanded in
+/// the version's `exports.rs` with its instance, handle, `Status` and `Category` types and the
+/// name of the function that makes a handle.
+macro_rules! guarded_instance {
+    ($instance:ident, $handle:ty, $status:ident, $category:ident, $instantiate:literal) => {
+        /// Runs `work` on the instance behind `c` ([`boundary::with_instance`]).
+        ///
+        /// # Safety
+        #[doc = concat!("`c` is NULL or a pointer returned by ", $instantiate, " and not yet freed.")]
+        unsafe fn with_instance(
+            c: $handle,
+            call: &str,
+            work: impl FnOnce(&mut $instance) -> $status,
+        ) -> $status {
+            // SAFETY: forwarded contract.
+            unsafe { $crate::fmi::boundary::with_instance(c, call, work) }
+        }
+
+        impl $crate::fmi::boundary::Guarded for $instance {
+            type Status = $status;
+
+            fn set_fatal(&mut self) {
+                self.core.set_fatal();
+            }
+
+            fn log_fatal(&self, text: &str) {
+                self.core.logger.log($status::Fatal, $category::Error, text);
+            }
+        }
+
+        /// The logged error of a NULL `argument` of `call`.
+        fn null_argument(instance: &$instance, call: &str, argument: &str) -> $status {
+            instance.error(&format!("{call}: argument {argument} is NULL"))
+        }
+    };
+}
+pub(crate) use guarded_instance;

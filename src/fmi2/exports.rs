@@ -11,7 +11,7 @@
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use crate::fmi::boundary::{self, Guarded, forwarded, slice, slice_mut, text};
+use crate::fmi::boundary::{self, forwarded, guarded_instance, slice, slice_mut, text};
 use crate::fmi::resources;
 
 use super::instance::Instance;
@@ -25,34 +25,7 @@ pub type Component = *mut c_void;
 /// fmi2FMUstate: the address of a [`crate::fmi::core::Snapshot`] its instance keeps.
 pub type FmuState = *mut c_void;
 
-/// Runs `work` on the instance behind `c` ([`boundary::with_instance`]).
-///
-/// # Safety
-/// `c` is NULL or a pointer returned by fmi2Instantiate and not yet freed.
-unsafe fn with_instance(
-    c: Component,
-    call: &str,
-    work: impl FnOnce(&mut Instance) -> Status,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { boundary::with_instance(c, call, work) }
-}
-
-impl Guarded for Instance {
-    type Status = Status;
-
-    fn set_fatal(&mut self) {
-        self.core.set_fatal();
-    }
-
-    fn log_fatal(&self, text: &str) {
-        self.core.logger.log(Status::Fatal, Category::Error, text);
-    }
-}
-
-fn null_argument(instance: &Instance, call: &str, argument: &str) -> Status {
-    instance.error(&format!("{call}: argument {argument} is NULL"))
-}
+guarded_instance!(Instance, Component, Status, Category, "fmi2Instantiate");
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
