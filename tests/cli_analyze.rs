@@ -166,9 +166,9 @@ fn edge_grading_switch_picks_the_libraries_profile() {
         "β = 3 {graded3}, fixed {graded}"
     );
     for (value, message) in [
-        ("graded=1", "the exponent β must be above 1"),
-        ("graded=x", "the exponent β `x` is not a number"),
-        ("smooth", "expected off, fixed, graded or graded=β"),
+        ("graded=1", "the exponent β `1` is not a number above 1"),
+        ("graded=x", "the exponent β `x` is not a number above 1"),
+        ("smooth", "expected off, fixed[=L] or graded[=β]"),
     ] {
         let output = wetmodes()
             .args(["analyze", path.to_str().unwrap(), "--edge-grading", value])

@@ -13,6 +13,7 @@ use wetmodes::bem::{self, EdgeGrading, Profile, Solver};
 use wetmodes::example::bodies;
 use wetmodes::fmi::bem_options::{BemOptions, OPTIONS_FILE};
 use wetmodes::fmi::resources::guid;
+use wetmodes::fmi::structure::{THREADS_VARIABLE, bem_threads};
 use wetmodes::fmi::variables::Variable;
 use wetmodes::fmi2::types::Status;
 use wetmodes::fmi2::*;
@@ -74,6 +75,9 @@ fn package(dir: &Path, model: &Path, name: &str, version: u8, args: &[&str]) -> 
         .arg(&library)
         .args(["--fmi-version", &version.to_string()])
         .args(args)
+        // The CLI's BEM runs on rayon's global pool, the FMU's on its own: the same thread
+        // count, so that a baked A is the one the FMU computes bit for bit.
+        .env("RAYON_NUM_THREADS", fmu_threads().to_string())
         .output()
         .unwrap();
     assert!(
@@ -98,6 +102,11 @@ fn package(dir: &Path, model: &Path, name: &str, version: u8, args: &[&str]) -> 
         resources: unpacked.join("resources"),
         guid,
     }
+}
+
+/// The FMU's BEM thread count in this process ([`THREADS_VARIABLE`], else the cores).
+fn fmu_threads() -> usize {
+    bem_threads(std::env::var(THREADS_VARIABLE).ok().as_deref()).unwrap()
 }
 
 /// fmi2Instantiate of the resources folder `resources` with `guid`, logging on into `log`.
@@ -141,7 +150,8 @@ fn added_mass(version: u8, packaged: &Packaged) -> (Vec<f64>, String) {
 
 /// `wetmodes fmu --edge-grading graded=3 --bake` writes an FMU whose baked A is accepted and
 /// equals, bit for bit, the A that the unbaked FMU of the same options computes when it is
-/// initialized (the same BEM on the same options and thread count: measured identical). The
+/// initialized (the same BEM on the same options and thread count, [`fmu_threads`]: measured
+/// identical). The
 /// options reach the FMU: its A differs from the default options' (fixed grading) by 0.30 of
 /// its largest entry on this coarse barge (measured), the bound 1e-3 lies far above the
 /// solver's tolerance (1e-8), so the difference cannot be round-off.
