@@ -20,17 +20,20 @@
 //!   cube    roll      1.22 / –                  1293.1          –               1293.7 kg·m²
 //!
 //! The graded limits (the β-graded profile `Profile::GRADED`, β = 2 over R = the smallest
-//! extent; not the default, which splits the panels next to an edge at fixed strips) are the
-//! references where the graded order is higher; the two limits agree to 0.005–0.3 % (the
-//! reference's uncertainty, small beside the errors compared). The cube's are the mean of the
-//! limits on the user's panels and under the earlier fixed two-level grading (orders 1.32 and
-//! 1.21, 0.03 % and 0.1 % apart).
+//! extent, at the edges and the waterline) are the references where the graded order is
+//! higher; the two limits agree to 0.005–0.3 % (the reference's uncertainty, small beside the
+//! errors compared). The cube's are the mean of the limits on the user's panels and under the
+//! earlier fixed two-level grading (orders 1.32 and 1.21, 0.03 % and 0.1 % apart). The Wigley's
+//! torsion and horizontal bending limits are less sure: the default's own refinements (k = 4,
+//! 8, 16, order 1.56) extrapolate to 5.442e7 and 8.143e5, 0.8 % and 0.5 % below these.
 //!
-//! The β-graded profile divides the errors of the edge-limited terms by 2.4–4 at equal user
-//! panels (at 2–2.3 times the unknowns) and raises their order from 1.05–1.56 to 1.44–1.92 (the
-//! default fixed grading divides them by ~3 at 1.3–1.9 times the unknowns, order unchanged); the heave and
-//! vertical bending of the Wigley converge at order 2 either way (their error is not at the
-//! edges) and gain only from the added panels (build/bench/edges.rs has the study).
+//! The default (`Profile::GradedEdges`: each sharp edge β-graded over R with β = 1 + its
+//! angle/π, 1.5 at a square edge and 2 at a knife edge, the waterline at fixed strips) divides
+//! the errors of the edge-limited terms by 2.4–4.3 at 1.3–2 times the unknowns and raises the
+//! barge's order to 1.64–1.87; the β-graded profile does a little better at more panels, the
+//! fixed one divides them by ~3 with the order unchanged. The heave and vertical bending of the
+//! Wigley converge at order 2 either way (their error is not at the edges) and gain only from
+//! the added panels (build/bench/edges.rs has the study).
 mod common;
 
 use common::*;
@@ -86,16 +89,15 @@ fn wigley(k: usize) -> Model {
     model(mesh, Some(0.0), shapes)
 }
 
-/// Dense LU with the default grading (`None`) or the given profile.
-fn graded_with(model: &Model, profile: Option<Profile>) -> AddedMass {
-    let default = EdgeGrading::default();
+/// Dense LU with the given grading profile.
+fn graded_with(model: &Model, profile: Profile) -> AddedMass {
     bem::generalized_added_mass(
         model,
         &Options {
             solver: Solver::DenseLu,
             edge_grading: Some(EdgeGrading {
-                profile: profile.unwrap_or(default.profile),
-                ..default
+                profile,
+                ..EdgeGrading::default()
             }),
             ..Options::default()
         },
@@ -103,60 +105,102 @@ fn graded_with(model: &Model, profile: Option<Profile>) -> AddedMass {
     .expect("BEM solution")
 }
 
+/// Dense LU with the default grading.
 fn graded(model: &Model) -> AddedMass {
-    graded_with(model, None)
+    graded_with(model, EdgeGrading::default().profile)
 }
 
-/// The relative errors of the diagonal on the user's panels, with the default (fixed) grading
-/// and with the β-graded profile, against `reference`.
-fn errors(model: &Model, reference: &[f64]) -> Vec<(f64, f64, f64)> {
-    let user = lu_ungraded(model).matrix;
-    let fixed = graded(model).matrix;
-    let beta = graded_with(model, Some(Profile::GRADED)).matrix;
+/// The relative error of each diagonal term of `a` against `reference`.
+fn diagonal_errors(a: &AddedMass, reference: &[f64]) -> Vec<f64> {
     reference
         .iter()
         .enumerate()
-        .map(|(r, &a)| {
-            let a = a * RHO / STUDY_DENSITY;
-            let error = |m: &nalgebra::DMatrix<f64>| m[(r, r)] / a - 1.0;
-            (error(&user), error(&fixed), error(&beta))
-        })
+        .map(|(r, &value)| a.matrix[(r, r)] / (value * RHO / STUDY_DENSITY) - 1.0)
         .collect()
 }
 
-/// At 1 056 user panels the errors (user's / fixed / β-graded) read heave −2.41 / −0.86 /
-/// −0.70 %, sway −7.89 / −2.57 / −2.49 %, roll −16.1 / −4.85 / −3.94 %, twist −17.0 / −5.15 /
-/// −4.24 %: ratios 0.30–0.36 (fixed) and 0.25–0.32 (β) against the target 0.5 (the
-/// references' 0.3 % moves them by < 0.02). All approach from below.
-#[test]
-fn graded_barge_halves_the_error_of_every_diagonal_term() {
-    let reference = [4.4214e6, 1.1580e6, 2.1341e7, 6.7355e6];
-    for (r, (user, fixed, beta)) in errors(&barge(4), &reference).into_iter().enumerate() {
-        for graded in [fixed, beta] {
-            assert!(user < 0.0 && graded < 0.0, "mode {r}: {user:e} {graded:e}");
+/// The relative errors of the diagonal on the user's panels and under each of `profiles`,
+/// against `reference`.
+fn errors(model: &Model, reference: &[f64], profiles: &[Profile]) -> Vec<(f64, Vec<f64>)> {
+    let user = diagonal_errors(&lu_ungraded(model), reference);
+    let graded: Vec<Vec<f64>> = profiles
+        .iter()
+        .map(|&profile| diagonal_errors(&graded_with(model, profile), reference))
+        .collect();
+    (0..reference.len())
+        .map(|r| (user[r], graded.iter().map(|g| g[r]).collect()))
+        .collect()
+}
+
+/// The default, the fixed and the β-graded profiles.
+const PROFILES: [Profile; 3] = [
+    Profile::GRADED_EDGES,
+    Profile::Fixed { levels: 2 },
+    Profile::GRADED,
+];
+
+/// Every term approaches from below, and under every profile its error is at most `limit`
+/// times the error on the user's panels.
+fn assert_below_and_reduced(errors: &[(f64, Vec<f64>)], limit: impl Fn(usize) -> f64) {
+    for (r, (user, graded)) in errors.iter().enumerate() {
+        for g in graded {
+            assert!(*user < 0.0 && *g < 0.0, "mode {r}: {user:e} {g:e}");
             assert!(
-                graded.abs() <= 0.5 * user.abs(),
-                "mode {r}: graded {graded:e} vs user's {user:e}"
+                g.abs() <= limit(r) * user.abs(),
+                "mode {r}: graded {g:e} vs user's {user:e}"
             );
         }
     }
 }
 
-/// The cube at 384 user panels: surge −5.92 / −2.05 / −1.22 %, roll −24.9 / −7.57 / −4.23 %
-/// (user's / fixed / β-graded): ratios 0.35, 0.30 (fixed), 0.21, 0.17 (β). (At 1 536: −2.38 /
-/// −0.88 / −0.34 % and −10.7 / −3.82 / −1.46 %; 4.5 s of CPU more, so not run here.)
+const BARGE: [f64; 4] = [4.4214e6, 1.1580e6, 2.1341e7, 6.7355e6];
+const CUBE: [f64; 2] = [5236.4, 1293.7];
+const WIGLEY: [f64; 4] = [2.52152e7, 1.46526e6, 5.4865e7, 8.1857e5];
+
+/// At 1 056 user panels the errors (user's / default / fixed / β-graded) read heave −2.41 /
+/// −0.99 / −0.86 / −0.70 %, sway −7.89 / −2.68 / −2.57 / −2.49 %, roll −16.1 / −5.91 / −4.85 /
+/// −3.94 %, twist −17.0 / −6.38 / −5.15 / −4.24 %: ratios 0.34–0.41 (default), 0.30–0.36
+/// (fixed) and 0.25–0.32 (β) against the target 0.5 (the references' 0.3 % moves them
+/// by < 0.02). All approach from below.
+#[test]
+fn graded_barge_halves_the_error_of_every_diagonal_term() {
+    assert_below_and_reduced(&errors(&barge(4), &BARGE, &PROFILES), |_| 0.5);
+}
+
+/// The default at 4 224 user panels (7 136 BEM panels: β = 1.5 at the square bilges and ends,
+/// the waterline at fixed strips): heave −0.28, sway −0.86, roll −1.63, twist −1.74 %, against
+/// −0.97, −2.71, −6.60, −7.05 % on the user's panels (ratios 0.25–0.32). From 1 056 user panels
+/// the errors fall by 3.1–3.7: observed orders 1.85, 1.64, 1.86, 1.87, against the 1.5
+/// for the lateral modes (sway, roll, twist; the references' uncertainty, ≤ 0.03 % for sway and
+/// 0.14 % for roll and twist, moves them by ≤ 0.15).
+#[test]
+fn default_halves_the_barges_errors_at_4224_panels_and_converges_at_order_1_5() {
+    let coarse = diagonal_errors(&graded(&barge(4)), &BARGE);
+    let fine = errors(&barge(8), &BARGE, &[Profile::GRADED_EDGES]);
+    assert_below_and_reduced(&fine, |_| 0.5);
+    for (r, (_, graded)) in fine.iter().enumerate() {
+        let order = (coarse[r] / graded[0]).log2();
+        assert!(order >= 1.5, "mode {r}: order {order}");
+    }
+}
+
+/// The cube at 384 user panels: surge −5.92 / −1.45 / −2.05 / −1.22 %, roll −24.9 / −5.84 /
+/// −7.57 / −4.23 % (user's / default / fixed / β-graded): ratios 0.24, 0.23 (default), 0.35,
+/// 0.30 (fixed), 0.21, 0.17 (β).
 #[test]
 fn graded_cube_halves_the_error_of_every_diagonal_term() {
-    let reference = [5236.4, 1293.7];
-    for (r, (user, fixed, beta)) in errors(&cube(8), &reference).into_iter().enumerate() {
-        for graded in [fixed, beta] {
-            assert!(user < 0.0 && graded < 0.0, "mode {r}: {user:e} {graded:e}");
-            assert!(
-                graded.abs() <= 0.5 * user.abs(),
-                "mode {r}: graded {graded:e} vs user's {user:e}"
-            );
-        }
-    }
+    assert_below_and_reduced(&errors(&cube(8), &CUBE, &PROFILES), |_| 0.5);
+}
+
+/// The cube under the default at 1 536 user panels (5 400 BEM panels): surge −0.54 %, roll
+/// −2.47 %, against −2.38 % and −10.7 % on the user's panels (ratios 0.23). (At 2 400 user
+/// panels, 8 664 BEM: −0.29 / −1.41 % against −1.77 / −8.16 %; 20 s, so not run here.) Its
+/// order from 384 panels is 1.42 and 1.24, below β = 2's 1.84 and 1.53: β = 1.5 at square
+/// edges is the barge's measure, not the cube's corners (build/bench/edges.rs).
+#[test]
+fn default_halves_the_cubes_errors_at_1536_panels() {
+    let errors = errors(&cube(16), &CUBE, &[Profile::GRADED_EDGES]);
+    assert_below_and_reduced(&errors, |_| 0.5);
 }
 
 /// Grading changes the panels the BEM solves on, never the model: the potentials and free
@@ -179,20 +223,25 @@ fn graded_results_are_reported_at_the_users_nodes() {
     assert!(worst < 2e-6, "free terms off by {worst:e}");
 }
 
-/// The Wigley hull at 512 user panels (k = 4), errors (user's / β-graded): torsion −27.0 /
-/// −11.4 %, horizontal bending −17.8 / −6.58 % (ratios 0.42 and 0.37: the knife edges); heave
-/// −1.80 / −1.34 %, vertical bending −2.46 / −1.98 % (0.74, 0.80: not edge-limited, they gain
-/// from the added panels only). The absolute targets at 2 000–8 000 panels are shown
-/// by the study (build/bench/edges.rs), too slow for a test.
+/// The Wigley hull at 512 user panels (k = 4), errors (user's / default / β-graded): torsion
+/// −27.0 / −12.6 / −11.4 %, horizontal bending −17.8 / −7.37 / −6.58 % (the knife edges); heave
+/// −1.80 / −1.51 / −1.34 %, vertical bending −2.46 / −2.15 / −1.98 % (not edge-limited: they
+/// gain from the added panels only, so they are held to less than the user's error, not half).
 #[test]
 fn graded_wigley_halves_the_error_of_its_lateral_modes() {
-    let reference = [2.52152e7, 1.46526e6, 5.4865e7, 8.1857e5];
-    for (r, (user, _, graded)) in errors(&wigley(4), &reference).into_iter().enumerate() {
-        assert!(user < 0.0 && graded < 0.0, "mode {r}: {user:e} {graded:e}");
-        let limit = if r < 2 { 1.0 } else { 0.5 };
-        assert!(
-            graded.abs() < limit * user.abs(),
-            "mode {r}: graded {graded:e} vs user's {user:e}"
-        );
-    }
+    let errors = errors(
+        &wigley(4),
+        &WIGLEY,
+        &[Profile::GRADED_EDGES, Profile::GRADED],
+    );
+    assert_below_and_reduced(&errors, |r| if r < 2 { 1.0 } else { 0.5 });
+}
+
+/// The Wigley under the default at 2 048 user panels (3 284 BEM panels): torsion −4.81 %,
+/// horizontal bending −2.84 %, against −13.1 % and −8.39 % on the user's panels (ratios 0.37
+/// and 0.34); heave −0.40 %, vertical bending −0.57 % (−0.45, −0.61 %).
+#[test]
+fn default_halves_the_wigleys_lateral_errors_at_2048_panels() {
+    let errors = errors(&wigley(8), &WIGLEY, &[Profile::GRADED_EDGES]);
+    assert_below_and_reduced(&errors, |r| if r < 2 { 1.0 } else { 0.5 });
 }

@@ -113,9 +113,9 @@ fn json_added_mass(stdout: &[u8]) -> Vec<f64> {
 }
 
 /// `--no-edge-grading` and `--edge-grading off` solve on the model's panels (the library's
-/// result with `edge_grading: None`), the default and `--edge-grading fixed` grade the cube's
-/// edges as the library's default does, and `--edge-grading graded=3` is the library's β = 3
-/// profile; a β of 1 or less, or an unknown profile, is refused with the value named.
+/// result with `edge_grading: None`), the default and `--edge-grading edges` grade the cube's
+/// edges as the library's default does, `--edge-grading fixed` and `graded=3` are the
+/// library's fixed and β = 3 profiles; a β of 1 or less, or an unknown profile, is refused with the value named.
 #[test]
 fn edge_grading_switch_picks_the_libraries_profile() {
     let mesh = bodies::box_barge(2.0, 2.0, 2.0, [4, 4, 4], false);
@@ -151,24 +151,30 @@ fn edge_grading_switch_picks_the_libraries_profile() {
     assert_eq!(plain, library(None));
     assert_eq!(cli(&["--edge-grading", "off"]), plain);
     assert_eq!(graded, library(bem::Options::default().edge_grading));
-    assert_eq!(cli(&["--edge-grading", "fixed"]), graded);
+    assert_eq!(cli(&["--edge-grading", "edges"]), graded);
+    let fixed = Some(bem::EdgeGrading {
+        profile: bem::Profile::Fixed { levels: 2 },
+        ..bem::EdgeGrading::default()
+    });
+    assert_eq!(cli(&["--edge-grading", "fixed"]), library(fixed));
     let graded3 = cli(&["--edge-grading", "graded=3"]);
     assert_eq!(graded3, library(beta3));
     // At 96 panels the grading moves the cube's surge added mass by several per cent
-    // (tests/bem_edges.rs: −0.95 % against −0.37 % at 6 144 panels); 1e-3 is far below that,
-    // and the β = 3 zone differs from the fixed strips by more than that too.
+    // (tests/bem_edges.rs: −5.92 % against −1.2 % at 384 panels); 1e-3 is far below that,
+    // and the β = 3 zone differs from the default's (β = 1.5 at the cube's edges) by more
+    // than that too.
     assert!(
         (graded - plain).abs() > 1e-3 * plain.abs(),
         "graded {graded}, plain {plain}"
     );
     assert!(
         (graded3 - graded).abs() > 1e-3 * plain.abs(),
-        "β = 3 {graded3}, fixed {graded}"
+        "β = 3 {graded3}, default {graded}"
     );
     for (value, message) in [
         ("graded=1", "the exponent β must be above 1"),
         ("graded=x", "the exponent β `x` is not a number"),
-        ("smooth", "expected off, fixed, graded or graded=β"),
+        ("smooth", "expected off, edges, fixed, graded or graded=β"),
     ] {
         let output = wetmodes()
             .args(["analyze", path.to_str().unwrap(), "--edge-grading", value])

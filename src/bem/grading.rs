@@ -6,14 +6,16 @@
 //! strips parallel to it, each a dyadic sub-patch of the user's bilinear panel, with the mode
 //! shapes interpolated bilinearly on them, so the surface and the dry modes are the user's
 //! (exactly so on flat faces); only the number of unknowns grows, along the edges.
-//! Two [`Profile`]s:
-//! - [`Profile::Fixed`] (the default): only the panels next to the edge, at 0, ¼, ½, 1. It
+//! Three [`Profile`]s:
+//! - [`Profile::Fixed`]: only the panels next to the edge, at 0, ¼, ½, 1. It
 //!   divides the error by ~3 but keeps the order: the error then sits in the uniform panels a
 //!   few widths away, all at r ~ h.
 //! - [`Profile::Graded`]: the panels within a zone of fixed width R, like a β-graded mesh: at
 //!   distance r the strips are about β·h·(r/R)^(1 − 1/β) wide (h the user's panel width), the
 //!   finest h·(h/R)^(β − 1); as the user's panels shrink the grading deepens and more rows of
 //!   them are graded, and the order returns to nearly 2 (build/bench/edges.rs).
+//! - [`Profile::GradedEdges`] (the default): the sharp edges as [`Profile::Graded`], the
+//!   waterline as [`Profile::Fixed`].
 //!
 //! The waterline is graded toward as well (all of it) if a mode moves it across the hull: the image of
 //! the body that φ = 0 on the free surface implies has there the opposite normal velocity, a
@@ -71,19 +73,29 @@ pub enum Profile {
     /// breakpoints its panels put on it, carried on along the rows. β = 2 raises the order on
     /// the barge to 1.85–1.92 and on the Wigley's lateral modes to 1.44–1.50. A row whose
     /// strips would run on out of the zones of all edges gives up that grading (see
-    /// [`drop_rows_leaving_the_zone`]). Not the default: on the bundled ship (paper mesh, full
-    /// load) it makes 20 870 panels of 10 898 (fixed: 11 682), 3.6 times the CPU time of the
-    /// analysis, for wet frequencies within 0.35 % of the fixed profile's (docs/method.md).
+    /// [`drop_rows_leaving_the_zone`]). The waterline, if graded, gets a zone of its own: on
+    /// the bundled ship (paper mesh, full load) that makes 20 870 panels of 10 898 (fixed:
+    /// 11 682), 3.6 times the CPU time of the analysis (docs/method.md).
     Graded { exponent: f64, band: f64 },
+    /// The default: the sharp edges graded as by [`Profile::Graded`] over R = `band` times the
+    /// smallest extent, each with β from the angle θ its surface turns by, β = 1 + θ/π (1.5 at
+    /// a square bilge, 2 at a knife edge: see [`exponent_for_turn`]); the waterline as by
+    /// [`Profile::Fixed`] (its row of panels split at 0, ¼, ½, 1). The waterline's β zone (R deep: the whole side of a hull)
+    /// was half of [`Profile::Graded`]'s cost on the bundled ship and bought little: on the
+    /// barge at 4 224 user panels (β = 2) it moved sway from −0.80 % to −0.66 % and no other
+    /// term, for 8 496 BEM panels against 7 928. Bundled ship, paper mesh: 13 530 panels of
+    /// 10 898 at full load, 8 776 of 6 734 in ballast (fixed: 11 682, 7 466).
+    GradedEdges { band: f64 },
 }
 
 impl Default for EdgeGrading {
-    /// 30° (a coarse smooth hull turns by far less between neighbours), two fixed levels, the
-    /// waterline graded: see the study in build/bench/edges.rs.
+    /// 30° (a coarse smooth hull turns by far less between neighbours), the edges β-graded
+    /// (β = 2 over the smallest extent) and the waterline at fixed strips
+    /// ([`Profile::GRADED_EDGES`]): see the study in build/bench/edges.rs.
     fn default() -> EdgeGrading {
         EdgeGrading {
             min_angle_deg: 30.0,
-            profile: Profile::Fixed { levels: 2 },
+            profile: Profile::GRADED_EDGES,
             waterline: true,
         }
     }
@@ -95,6 +107,21 @@ impl Profile {
         exponent: 2.0,
         band: 1.0,
     };
+
+    /// The default: the sharp edges graded over R = the smallest extent, each with its own β,
+    /// the fixed strips at the waterline.
+    pub const GRADED_EDGES: Profile = Profile::GradedEdges { band: 1.0 };
+}
+
+/// The fixed levels of the waterline under [`Profile::GradedEdges`] (its strips 0, ¼, ½, 1).
+const WATERLINE_LEVELS: usize = 2;
+
+/// The grading exponent [`Profile::GradedEdges`] gives an edge where the surface turns by
+/// `turn` rad: β = 1/λ = 1 + turn/π, λ = π/(π + turn) the exponent of the flow's singularity
+/// φ − φ_edge ~ r^λ there (⅔ at a square bilge, β = 1.5; ½ at a knife edge, β = 2), so that
+/// the strips at distance r, β·h·(r/R)^(1 − 1/β) wide, carry the error of a regular flow.
+fn exponent_for_turn(turn: f64) -> f64 {
+    1.0 + turn / std::f64::consts::PI
 }
 
 /// The deepest bisection of a user's panel (its finest strip 2⁻¹² of it).
@@ -189,8 +216,10 @@ fn breakpoints(
         Profile::Fixed { levels: 0 } => return None,
         Profile::Fixed { .. } => (f64::NAN, f64::INFINITY),
         Profile::Graded { exponent, band } => (exponent, band * smallest_extent(mesh)),
+        // β is each edge's own (exponent_for_turn, above 1); 2 stands for it in the check.
+        Profile::GradedEdges { band } => (2.0, band * smallest_extent(mesh)),
     };
-    if !(beta > 1.0 && radius > tolerance) && matches!(grading.profile, Profile::Graded { .. }) {
+    if !(beta > 1.0 && radius > tolerance) && !matches!(grading.profile, Profile::Fixed { .. }) {
         return None;
     }
     let canonical = with_canonical_triangles(mesh);
@@ -241,18 +270,25 @@ fn breakpoints(
             _ => None,
         })
         .collect();
+    // The waterline's sides, graded toward at fixed strips under `Profile::GradedEdges`.
+    let mut on_waterline: HashSet<(usize, usize)> = HashSet::new();
     if grading.waterline
         && waterline
             .iter()
             .any(|&(p, k)| crosses_waterline(mesh, modes, &scales, p, [k, (k + 1) % 4]))
     {
         edges.extend(&waterline);
+        on_waterline.extend(&waterline);
     }
+    // The angle (rad) by which the surface turns at each sharp edge, from each of its panels.
+    let mut turn: HashMap<(usize, usize), f64> = HashMap::new();
     for (&side, users) in &sides {
         if let [(p, k), (q, l)] = users[..] {
             let cos = dot(midpoint_normal(p, k), midpoint_normal(q, l));
             if cos < cos_min {
                 edges.extend([(p, k), (q, l)]);
+                let angle = cos.clamp(-1.0, 1.0).acos();
+                turn.extend([((p, k), angle), ((q, l), angle)]);
                 sharp.insert(side);
             }
         }
@@ -280,6 +316,16 @@ fn breakpoints(
         let (mut p, mut k) = (first, side);
         let mut near = 0.0;
         let mut splitting = true;
+        // Split at the fixed strips, the first panel only.
+        let fixed = match grading.profile {
+            Profile::Fixed { .. } => true,
+            Profile::Graded { .. } => false,
+            Profile::GradedEdges { .. } => on_waterline.contains(&(first, side)),
+        };
+        let beta = match (grading.profile, turn.get(&(first, side))) {
+            (Profile::GradedEdges { .. }, Some(&angle)) => exponent_for_turn(angle),
+            _ => beta,
+        };
         for _ in 0..panels.len() {
             let d = [midpoint(p, (k + 2) % 4), midpoint(p, k)];
             let width = {
@@ -291,7 +337,10 @@ fn breakpoints(
             }
             let points = match grading.profile {
                 Profile::Fixed { levels } => fixed_strips(levels),
-                Profile::Graded { .. } => strips(near, width, radius, beta),
+                Profile::GradedEdges { .. } if fixed => fixed_strips(WATERLINE_LEVELS),
+                Profile::Graded { .. } | Profile::GradedEdges { .. } => {
+                    strips(near, width, radius, beta)
+                }
             };
             // The fixed profile always splits. The graded one stops splitting at the first panel
             // that needs no strip (the strips it wants widen away from the edge; a sliver of the
@@ -309,7 +358,7 @@ fn breakpoints(
                 );
             }
             near += width;
-            if near >= REACH * radius || matches!(grading.profile, Profile::Fixed { .. }) {
+            if near >= REACH * radius || fixed {
                 break;
             }
             let exit = (k + 2) % 4;
@@ -369,7 +418,7 @@ fn breakpoints(
             }
         }
     }
-    if let Profile::Graded { .. } = grading.profile {
+    if !matches!(grading.profile, Profile::Fixed { .. }) {
         drop_rows_leaving_the_zone(panels, &sides, &reached, &mut grade, &unit);
     }
     if grade.iter().all(|g| g.iter().all(|d| d.len() == 2)) {
@@ -693,31 +742,44 @@ mod tests {
         mesh
     }
 
+    fn with(profile: Profile) -> EdgeGrading {
+        EdgeGrading {
+            profile,
+            ..EdgeGrading::default()
+        }
+    }
+
+    const FIXED: Profile = Profile::Fixed { levels: 2 };
+
     #[test]
     fn graded_closed_box_is_conforming_and_interpolates_exactly() {
-        let graded = EdgeGrading {
-            profile: Profile::GRADED,
-            ..EdgeGrading::default()
-        };
+        let (fixed, graded, default) = (with(FIXED), with(Profile::GRADED), EdgeGrading::default());
         // Fixed: every panel of the 4 × 2 × 2 box touches an edge, most of them two: 6.6 times
         // the panels. Half triangulated, 1.4 times: the diagonal a triangle shares with its
         // twin carries both triangles' breakpoints, which differ, so the conformity rule drops
         // the grading of many. β-graded (0.5 m panels, R = 1 m): each is halved toward its
         // edges, the two middle columns along x in one direction, the rest in both, 3.2 times;
-        // half triangulated, the strips run on through the triangles.
+        // half triangulated, the strips run on through the triangles (2.5 times). The default
+        // (β = 1.5 at these square edges): 3.2 and 1.7 times.
         for (mesh, grading, factor) in [
             (
                 bodies::box_barge(2.0, 1.0, 1.0, [4, 2, 2], false),
-                EdgeGrading::default(),
+                fixed,
                 6.0,
             ),
-            (half_triangulated_box(), EdgeGrading::default(), 1.3),
+            (half_triangulated_box(), fixed, 1.3),
+            (
+                bodies::box_barge(2.0, 1.0, 1.0, [4, 2, 2], false),
+                default,
+                3.1,
+            ),
+            (half_triangulated_box(), default, 1.6),
             (
                 bodies::box_barge(2.0, 1.0, 1.0, [4, 2, 2], false),
                 graded,
                 3.1,
             ),
-            (half_triangulated_box(), graded, 1.0),
+            (half_triangulated_box(), graded, 2.4),
         ] {
             check_graded_box(mesh, &grading, factor);
         }
@@ -770,7 +832,7 @@ mod tests {
             profile: Profile::GRADED,
             ..EdgeGrading::default()
         };
-        for grading in [EdgeGrading::default(), beta] {
+        for grading in [with(FIXED), EdgeGrading::default(), beta] {
             let sphere = bodies::sphere(1.0, 4);
             let mode = linear_mode(&sphere);
             assert!(grade(&sphere, &[mode], &grading, None).is_none());
@@ -813,8 +875,29 @@ mod tests {
         );
     }
 
+    /// The default's cost on the bundled ship: its paper meshes (10 898 panels at full load,
+    /// 6 734 in ballast) grow by 13.7 % and 13.0 % over the fixed profile's 11 682 and 7 466,
+    /// the β-graded profile's by 79 % and 103 % (its waterline zone). Measured 13 278 and
+    /// 8 434 panels; the bound, 15 %, is what issue 10's speed targets allow.
+    #[test]
+    fn default_grows_the_ships_paper_mesh_by_at_most_15_percent_over_the_fixed_profile() {
+        use crate::example::container_ship::{self, MeshDensity, loading::Condition};
+        for condition in [Condition::FullLoad, Condition::Ballast] {
+            let model = container_ship::generate(condition, MeshDensity::Paper).expect("ship");
+            let panels = |grading: &EdgeGrading| {
+                grade(&model.mesh, &model.modes, grading, Some(0.0))
+                    .expect("graded")
+                    .mesh
+                    .panels
+                    .len() as f64
+            };
+            let growth = panels(&EdgeGrading::default()) / panels(&with(FIXED));
+            assert!(growth > 1.0 && growth < 1.15, "{condition:?}: {growth}");
+        }
+    }
+
     /// The bundled ship (coarse meshes, both conditions), y-symmetric, graded by the β-graded
-    /// profile: the graded mesh is its own mirror image and `symmetry::detect` finds it so (it
+    /// profile and by the default: the graded mesh is its own mirror image and `symmetry::detect` finds it so (it
     /// did not, before its lookup took more than one node a cell: the mesh has mirror pairs
     /// 0.1 mm apart astride the plane at the sternpost). Without the waterline, only the ends
     /// are graded: the keel, sharp only at the forefoot, does not carry its strips along the
@@ -827,14 +910,21 @@ mod tests {
         for condition in [Condition::FullLoad, Condition::Ballast] {
             let model = container_ship::generate(condition, MeshDensity::Coarse).expect("ship");
             assert!(detect(&model.mesh).is_some());
-            for waterline in [true, false] {
+            for (profile, waterline) in [
+                (Profile::GRADED, true),
+                (Profile::GRADED, false),
+                (Profile::GRADED_EDGES, true),
+            ] {
                 let grading = EdgeGrading {
-                    profile: Profile::GRADED,
+                    profile,
                     waterline,
                     ..EdgeGrading::default()
                 };
                 let graded = grade(&model.mesh, &model.modes, &grading, Some(0.0)).expect("graded");
-                assert!(detect(&graded.mesh).is_some(), "{condition:?} {waterline}");
+                assert!(
+                    detect(&graded.mesh).is_some(),
+                    "{condition:?} {profile:?} {waterline}"
+                );
                 if waterline {
                     continue;
                 }

@@ -108,9 +108,11 @@ enum Command {
 pub struct EdgeGradingArgs {
     /// How the BEM grades its panels toward sharp edges and the waterline, for the solution
     /// only (docs/method.md#sharp-edges-grading-toward-them): `off` (the model's panels as they
-    /// are), `fixed` (the panels next to an edge split at ¼ and ½, the default) or `graded`,
-    /// `graded=β` (a β-graded zone as deep as the draught, β = 2 unless given, β > 1).
-    #[arg(long, value_name = "PROFILE", default_value = "fixed", value_parser = parse_edge_grading)]
+    /// are), `edges` (the default: a zone as deep as the draught graded toward each sharp edge,
+    /// β = 1 + its angle/π, and the waterline's panels split at ¼ and ½), `fixed` (the panels
+    /// next to an edge or the waterline split at ¼ and ½) or `graded`, `graded=β` (β-graded
+    /// zones as deep as the draught at the edges and the waterline, β = 2 unless given, β > 1).
+    #[arg(long, value_name = "PROFILE", default_value = "edges", value_parser = parse_edge_grading)]
     edge_grading: EdgeGradingChoice,
     /// The same as `--edge-grading off`.
     #[arg(long, conflicts_with = "edge_grading")]
@@ -131,12 +133,13 @@ pub fn parse_edge_grading(text: &str) -> Result<EdgeGradingChoice, String> {
     };
     let grading = match text {
         "off" => None,
+        "edges" => Some(EdgeGrading::default()),
         "fixed" => with(Profile::Fixed { levels: 2 }),
         "graded" => with(Profile::GRADED),
         _ => {
-            let beta = text
-                .strip_prefix("graded=")
-                .ok_or_else(|| format!("`{text}`: expected off, fixed, graded or graded=β"))?;
+            let beta = text.strip_prefix("graded=").ok_or_else(|| {
+                format!("`{text}`: expected off, edges, fixed, graded or graded=β")
+            })?;
             let exponent: f64 = beta
                 .parse()
                 .map_err(|_| format!("`{text}`: the exponent β `{beta}` is not a number"))?;
