@@ -6,9 +6,13 @@
 //! user's mesh it prints the diagonal of A, the panels and nodes the BEM solved on, the assembly
 //! time and the peak resident memory of the run (VmHWM, reset before each run), with grading off
 //! and on. `WETMODES_EDGES_BODY=barge|cube|wigley`, `WETMODES_EDGES_K=2,4,8`,
-//! `WETMODES_EDGES_BETA=0,1,2` (0: grading off, 1: the default fixed grading, β > 1: the
-//! β-graded profile), `WETMODES_EDGES_BAND=1` (its R over the smallest extent) choose the runs; `WETMODES_EDGES_MODEL=file` runs a model file
-//! instead (e.g. the bundled ship from `wetmodes example container-ship`).
+//! `WETMODES_EDGES_BETA=0,1,-1,2` (0: grading off, 1: the fixed profile, −1: the default
+//! `Profile::GradedEdges`, β > 1: the β-graded profile), `WETMODES_EDGES_BAND=1` (its R over
+//! the smallest extent) choose the runs; `WETMODES_EDGES_MODEL=file` runs a model file instead
+//! (e.g. the bundled ship from `wetmodes example container-ship`). For the Wigley,
+//! `WETMODES_EDGES_DIV=nx,nz` gives the divisions a side at k = 4 (scaled with k), and
+//! `WETMODES_EDGES_TORSIONS=1` adds eight torsion modes (θ(x) linear, uniform or a half sine, the
+//! twist axis at the waterline, the section centroid −3T/8, mid-draught or the keel).
 //!
 //! Times are wall clock on the shared 2-core machine (load average 11–16 from six other
 //! helpers' builds and runs): noisy by 2–4×; the CPU time of the process is quoted beside some.
@@ -92,6 +96,46 @@
 //!
 //!   cube 2 m, unbounded (surge, roll), β = 2: k = 8 (384 panels) off −5.92 %, −24.9 %; graded
 //!   −1.22 %, −4.23 %; k = 16 (1 536) off −2.38 %, −10.7 %; graded −0.34 %, −1.46 %.
+//!
+//! 2026-12-17, session 6 (RAYON_NUM_THREADS=2, load 4–6): the default `Profile::GradedEdges`
+//! (β = 1 + θ/π per edge, θ its turn; waterline at fixed strips), `WETMODES_EDGES_BETA=-1`:
+//!
+//!   barge   k=4  1 056 → 2 056 BEM panels, peak 26 MB:  −0.99, −2.68, −5.91, −6.38 %
+//!           k=8  4 224 → 7 136, assembly 5.7 s, 215 MB:  −0.28, −0.86, −1.63, −1.74 %
+//!           (order 1.85, 1.64, 1.86, 1.87; β = 2 at the edges with fixed waterline strips:
+//!           7 928 panels, −0.19, −0.80, −1.10, −1.18 %; with the waterline's zone R/4 instead,
+//!           sway −0.92 % at k = 8 and −4.80 % at k = 4: a narrow β zone is worse than strips)
+//!   cube    k=8  384 → 1 536: −1.45, −5.84 %; k=16 1 536 → 5 400, 130 MB: −0.54, −2.47 %
+//!           (order 1.42, 1.24); k=20 2 400 → 8 664, assembly 12.6 s, 314 MB: −0.29, −1.41 %
+//!           (off: −1.77, −8.16 %)
+//!   Wigley  k=4  512 → 940; k=8 2 048 → 3 284; k=16 8 192 → 11 420 (assembly 21.8 s, 561 MB)
+//!           heave −1.51, −0.40, −0.11 %; v. bend −2.15, −0.57, −0.15 %; torsion −12.6, −4.81,
+//!           −2.17 %; h. bend −7.37, −2.84, −1.31 % (against the references of
+//!           tests/bem_edges.rs). The Wigley's turns run 42–168° (β 1.23–1.93), but the union
+//!           closure gives the whole keel row the strips of its knife-edge ends, so its results
+//!           equal those of β = 2 at every edge to all digits printed. Its own Richardson limits
+//!           (order 1.56, 1.57) lie 0.8 % (torsion) and 0.5 % (h. bend) below the β = 2 ones;
+//!           against them the errors at k = 16 are −1.37 and −0.79 %.
+//!   Ship (paper meshes, grading only): 10 898 → 13 278 full load, 6 734 → 8 434 ballast
+//!           (fixed 11 682, 7 466; uniform β = 2 at the edges with waterline strips 13 530,
+//!           8 776; band 0.5 12 718, 8 220; β = 1.5 everywhere 12 854, 8 304).
+//!
+//!   Which torsion the issue's Wigley figures are (WETMODES_EDGES_TORSIONS=1, user's panels, k =
+//!   4, 8, 16 Richardson; the issue: heave −0.28 %, torsion −1.25 %, h. bending −4.2 % at 7 680
+//!   panels, its h. bending 1.498, 1.664, 1.730 × 10⁶ at 640, 2 560, 7 680 against 1.807):
+//!   θ = 2x/L about the waterline −6.31 % at 8 192 panels (order 1.05), about the section
+//!   centroid −1.89 % (1.32), about mid-draught −0.90 %, about the keel −0.87 %; θ = 1 about the
+//!   waterline −2.04 %, about the centroid −0.40 %; θ = sin(πx/L) about the waterline −5.10 %,
+//!   about the centroid −1.20 % (1.46). At the issue's 7 680 panels as [120, 32] a side (its h.
+//!   bending there −4.24 % against its −4.26 %; at [40, 8] and [80, 16] −15.5 and −7.2 % against
+//!   its −17.1 and −7.9 %): θ = sin(πx/L) about the centroid −1.24 %, θ = 2x/L about the
+//!   centroid −1.96 %, about the waterline −6.5 %. The issue's torsion fits a twist about an
+//!   axis near the section centroid (−3T/8), a half-sine θ best; not the waterline axis of
+//!   tests/bem_edges.rs, whose stem swings sideways by the full draught times θ. Its heave
+//!   (−0.28 %) fits none of these meshes (−0.10 … −0.18 %), so its mesh was not ours exactly.
+//!   Under the default the half-sine centroid torsion reads −5.76, −1.63, −0.39 % at k = 4, 8, 16
+//!   against the user's panels' limit 7.7836e7 (order 1.46), −5.89, −1.77, −0.53 % against the
+//!   default's own 7.7946e7 (order 1.74); on the user's panels −9.10, −3.30, −1.20 %.
 
 use wetmodes::bem::{self, EdgeGrading, Options, Profile, Solver};
 use wetmodes::example::bodies;
@@ -151,8 +195,14 @@ fn cube(k: usize) -> Model {
 /// centre line, 2-node horizontal bending.
 fn wigley(k: usize) -> Model {
     let length = 171.0;
-    let mesh = bodies::wigley_hull(length, 28.0, 10.0, [8 * k, 2 * k]);
-    let shapes = vec![
+    let div: Vec<usize> = list("WETMODES_EDGES_DIV", "");
+    let div = if div.len() == 2 {
+        [div[0] * k / 4, div[1] * k / 4]
+    } else {
+        [8 * k, 2 * k]
+    };
+    let mesh = bodies::wigley_hull(length, 28.0, 10.0, div);
+    let mut shapes = vec![
         ("heave", rigid(&mesh, |_| [0.0, 0.0, 1.0])),
         (
             "vbend",
@@ -174,6 +224,29 @@ fn wigley(k: usize) -> Model {
             }),
         ),
     ];
+    // Which torsion mode the issue's figures fit: θ(x) and the twist axis at height z0.
+    let twist = |theta: fn(f64) -> f64, z0: f64| {
+        rigid(&mesh, move |x| {
+            let t = theta(2.0 * x[0] / length);
+            [0.0, -(x[2] - z0) * t, x[1] * t]
+        })
+    };
+    let centroid = -3.0 / 8.0 * 10.0;
+    if std::env::var_os("WETMODES_EDGES_TORSIONS").is_some() {
+        let linear: fn(f64) -> f64 = |u| u;
+        let uniform: fn(f64) -> f64 = |_| 1.0;
+        let sine: fn(f64) -> f64 = |u| (0.5 * std::f64::consts::PI * u).sin();
+        shapes.extend([
+            ("lin_wl", twist(linear, 0.0)),
+            ("lin_c", twist(linear, centroid)),
+            ("lin_half", twist(linear, -5.0)),
+            ("lin_keel", twist(linear, -10.0)),
+            ("uni_wl", twist(uniform, 0.0)),
+            ("uni_c", twist(uniform, centroid)),
+            ("sin_wl", twist(sine, 0.0)),
+            ("sin_c", twist(sine, centroid)),
+        ]);
+    }
     model(mesh, Some(0.0), shapes)
 }
 
@@ -206,24 +279,23 @@ fn main() {
         .first()
         .copied()
         .unwrap_or(1.0);
-    // 0: grading off, 1: the default (fixed, two levels), β > 1: the β-graded profile.
-    for beta in list::<f64>("WETMODES_EDGES_BETA", "0,1,2") {
+    // 0: grading off, 1: the fixed profile, −1: the default (β from each edge's angle, the
+    // waterline at fixed strips), β > 1: the β-graded profile.
+    for beta in list::<f64>("WETMODES_EDGES_BETA", "0,1,-1,2") {
         for &k in &sizes {
             let model = file_model.clone().unwrap_or_else(|| make(k));
+            let profile = match beta {
+                -1.0 => Profile::GradedEdges { band },
+                1.0 => Profile::Fixed { levels: 2 },
+                exponent => Profile::Graded { exponent, band },
+            };
             let options = Options {
                 solver: Solver::Iterative {
                     relative_tolerance: 1e-10,
                 },
                 threads: 2,
-                edge_grading: (beta > 0.0).then_some(EdgeGrading {
-                    profile: if beta > 1.0 {
-                        Profile::Graded {
-                            exponent: beta,
-                            band,
-                        }
-                    } else {
-                        EdgeGrading::default().profile
-                    },
+                edge_grading: (beta != 0.0).then_some(EdgeGrading {
+                    profile,
                     ..EdgeGrading::default()
                 }),
                 progress: Some(std::sync::Arc::new(|m: &str| {
