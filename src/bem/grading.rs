@@ -219,7 +219,8 @@ fn breakpoints(
         // β is each edge's own (exponent_for_turn, above 1); 2 stands for it in the check.
         Profile::GradedEdges { band } => (2.0, band * smallest_extent(mesh)),
     };
-    if !(beta > 1.0 && radius > tolerance) && !matches!(grading.profile, Profile::Fixed { .. }) {
+    let zoned = !matches!(grading.profile, Profile::Fixed { .. });
+    if !(beta > 1.0 && radius > tolerance) && zoned {
         return None;
     }
     let canonical = with_canonical_triangles(mesh);
@@ -418,7 +419,7 @@ fn breakpoints(
             }
         }
     }
-    if !matches!(grading.profile, Profile::Fixed { .. }) {
+    if zoned {
         drop_rows_leaving_the_zone(panels, &sides, &reached, &mut grade, &unit);
     }
     if grade.iter().all(|g| g.iter().all(|d| d.len() == 2)) {
