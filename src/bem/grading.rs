@@ -80,11 +80,13 @@ pub enum Profile {
     /// The default: the sharp edges graded as by [`Profile::Graded`] over R = `band` times the
     /// smallest extent, each with β from the angle θ its surface turns by, β = 1 + θ/π (1.5 at
     /// a square bilge, 2 at a knife edge: see [`exponent_for_turn`]); the waterline as by
-    /// [`Profile::Fixed`] (its row of panels split at 0, ¼, ½, 1). The waterline's β zone (R deep: the whole side of a hull)
-    /// was half of [`Profile::Graded`]'s cost on the bundled ship and bought little: on the
-    /// barge at 4 224 user panels (β = 2) it moved sway from −0.80 % to −0.66 % and no other
-    /// term, for 8 496 BEM panels against 7 928. Bundled ship, paper mesh: 13 530 panels of
-    /// 10 898 at full load, 8 776 of 6 734 in ballast (fixed: 11 682, 7 466).
+    /// [`Profile::Fixed`] (its row of panels split at 0, ¼, ½, 1). The waterline's β zone (R
+    /// deep: the whole side of a hull) was half of [`Profile::Graded`]'s cost on the bundled
+    /// ship and bought little: on the barge at 4 224 user panels (β = 2) it moved sway from
+    /// −0.80 % to −0.66 % and no other term, for 8 496 BEM panels against 7 928. Bundled ship,
+    /// paper mesh: 13 278 panels of 10 898 at full load, 8 434 of 6 734 in ballast (fixed:
+    /// 11 682, 7 466); at full load 1.37 times the CPU time of the fixed profile and 1.26 times
+    /// its peak memory (docs/method.md).
     GradedEdges { band: f64 },
 }
 
