@@ -228,7 +228,7 @@ fn a_tampered_option_file_is_refused_with_its_reason() {
             "unknown field `threads`",
         ),
         (
-            Some(valid.replace(",\n  \"edge_grading\": \"fixed\"", "")),
+            Some(valid.replace(",\n  \"edge_grading\": \"edges\"", "")),
             "missing field `edge_grading`",
         ),
         (
@@ -236,11 +236,11 @@ fn a_tampered_option_file_is_refused_with_its_reason() {
             "format \"wetmodes-bem-options 0\", expected \"wetmodes-bem-options 1\"",
         ),
         (
-            Some(valid.replace("\"fixed\"", "\"graded=0.5\"")),
+            Some(valid.replace("\"edges\"", "\"graded=0.5\"")),
             "edge_grading `graded=0.5`: the exponent β `0.5` is not a number above 1",
         ),
         (
-            Some(valid.replace("\"fixed\"", "\"fixed,band=2\"")),
+            Some(valid.replace("\"edges\"", "\"fixed,band=2\"")),
             "edge_grading `fixed,band=2`: `band` is not a setting of `fixed`",
         ),
         (
@@ -330,7 +330,9 @@ fn the_options_text_reads_back_and_names_its_errors() {
     };
     let spelled = [
         ("off", None),
-        ("fixed", Some(EdgeGrading::default())),
+        ("edges", Some(EdgeGrading::default())),
+        ("fixed", Some(with(Profile::Fixed { levels: 2 }))),
+        ("edges,band=0.5", Some(with(Profile::GradedEdges { band: 0.5 }))),
         ("graded", Some(with(Profile::GRADED))),
         (
             "graded=3",
@@ -391,7 +393,8 @@ fn the_options_text_reads_back_and_names_its_errors() {
         ),
         ("graded,waterline=yes", "waterline `yes` is not on or off"),
         ("graded,band", "`band` is not key=value"),
-        ("spline", "expected off, fixed[=L] or graded[=β]"),
+        ("edges=2", "`edges` takes no value (`2`)"),
+        ("spline", "expected off, edges, fixed[=L] or graded[=β]"),
     ] {
         let error = bem::parse_edge_grading(text).unwrap_err().to_string();
         assert!(error.starts_with(&format!("`{text}`: {what}")), "{error}");

@@ -255,9 +255,10 @@ impl fmt::Display for Solver {
 impl FromStr for EdgeGrading {
     type Err = OptionTextError;
 
-    /// `PROFILE[,angle=DEG][,waterline=on|off]` with PROFILE `fixed[=L]` ([`Profile::Fixed`],
-    /// L levels, 2 unless given) or `graded[=β][,band=R]` ([`Profile::Graded`], β > 1, 2 unless
-    /// given; R > 0, 1 unless given); the sharp-edge angle (0° < DEG < 180°) and the waterline
+    /// `PROFILE[,angle=DEG][,waterline=on|off]` with PROFILE `edges[,band=R]`
+    /// ([`Profile::GradedEdges`], the default), `fixed[=L]` ([`Profile::Fixed`], L levels, 2
+    /// unless given) or `graded[=β][,band=R]` ([`Profile::Graded`], β > 1, 2 unless given; R > 0,
+    /// 1 unless given); the sharp-edge angle (0° < DEG < 180°) and the waterline
     /// as in [`EdgeGrading::default`] unless given. The spelling of `wetmodes analyze
     /// --edge-grading` and of an FMU's `resources/bem_options.json` (with `off` for no grading:
     /// [`parse_edge_grading`]).
@@ -298,10 +299,18 @@ impl FromStr for EdgeGrading {
                     .unwrap_or(2.0),
                 band: 1.0,
             },
+            "edges" => match value {
+                None => Profile::GRADED_EDGES,
+                Some(v) => {
+                    return Err(error(format!(
+                        "`edges` takes no value (`{v}`): its β comes from each edge's angle"
+                    )));
+                }
+            },
             _ => {
                 return Err(error(
-                    "expected off, fixed[=L] or graded[=β] (then ,angle=DEG ,waterline=on|off \
-                     ,band=R)"
+                    "expected off, edges, fixed[=L] or graded[=β] (then ,angle=DEG \
+                     ,waterline=on|off ,band=R)"
                         .to_string(),
                 ));
             }
@@ -328,7 +337,7 @@ impl FromStr for EdgeGrading {
                         _ => return Err(error(format!("waterline `{value}` is not on or off"))),
                     };
                 }
-                ("band", Profile::Graded { band, .. }) => {
+                ("band", Profile::Graded { band, .. } | Profile::GradedEdges { band }) => {
                     *band = option_number(
                         value,
                         "the band",
@@ -357,6 +366,12 @@ impl fmt::Display for EdgeGrading {
                 } else {
                     write!(f, "graded={exponent}")?;
                 }
+                if band != 1.0 {
+                    write!(f, ",band={band}")?;
+                }
+            }
+            Profile::GradedEdges { band } => {
+                write!(f, "edges")?;
                 if band != 1.0 {
                     write!(f, ",band={band}")?;
                 }

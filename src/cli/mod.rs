@@ -102,11 +102,13 @@ enum Command {
 pub struct EdgeGradingArgs {
     /// How the BEM grades its panels toward sharp edges and the waterline, for the solution
     /// only (docs/method.md#sharp-edges-grading-toward-them): `off` (the model's panels as they
-    /// are), `fixed` (the panels next to an edge split at ¼ and ½, the default; `fixed=L`: L
-    /// levels) or `graded`, `graded=β` (a β-graded zone as deep as the draught, β = 2 unless
-    /// given, β > 1), each optionally followed by `,angle=DEG` (a sharp edge's least angle, 30°)
-    /// and `,waterline=off`.
-    #[arg(long, value_name = "PROFILE", default_value = "fixed", value_parser = parse_edge_grading)]
+    /// are), `edges` (the default: a zone as deep as the draught graded toward each sharp edge,
+    /// β = 1 + its angle/π, and the waterline's panels split at ¼ and ½), `fixed` (the panels
+    /// next to an edge or the waterline split at ¼ and ½; `fixed=L`: L levels) or `graded`,
+    /// `graded=β` (β-graded zones as deep as the draught at the edges and the waterline, β = 2
+    /// unless given, β > 1), each optionally followed by `,band=R` (edges, graded: a zone R
+    /// times the draught), `,angle=DEG` (a sharp edge's least angle, 30°) and `,waterline=off`.
+    #[arg(long, value_name = "PROFILE", default_value = "edges", value_parser = parse_edge_grading)]
     edge_grading: EdgeGradingChoice,
     /// The same as `--edge-grading off`.
     #[arg(long, conflicts_with = "edge_grading")]

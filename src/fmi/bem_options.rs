@@ -12,7 +12,7 @@
 //!   "format": "wetmodes-bem-options 1",
 //!   "solver": "iterative=1e-8",
 //!   "use_symmetry": true,
-//!   "edge_grading": "fixed"
+//!   "edge_grading": "edges"
 //! }
 //! ```
 //!
