@@ -9,11 +9,12 @@
 # reference of tests/container_ship_regenerate.rs. Then rebuilds wetmodes and prints the paper
 # tables of the new bundle. Needs ccx (CalculiX 2.20). Work files go to target/container-ship-fe/
 # (or $WORK), never into the source tree.
-# DENSITY=coarse|full (default coarse; see docs/container-ship.md on the full mesh) picks the
-# bundled structural mesh (with full, the coarse decks are also run for the fingerprints);
-# OMP_NUM_THREADS (default 1) the threads of ccx (the only failed full-density solutions seen
-# used 2; one thread also costs less CPU). ccx exits 0 even when its eigen solution fails, so
-# every mode's U^T*M*U in its log is checked to be 1.
+# DENSITY=coarse|full (default coarse, the bundled density; full: 1.5 m stations, 20 980 S4,
+# ~3 min CPU of ccx per condition) picks the bundled structural mesh (with full, the coarse
+# decks are also run for the fingerprints); OMP_NUM_THREADS (default 1) the threads of ccx (one
+# thread costs less CPU). ccx exits 0 even when its eigen solution fails (as the full deck's did
+# while the side and the sheer strake met in knots on a line: docs/container-ship.md, section
+# "The full deck in ccx"), so every mode's U^T*M*U in its log is checked to be 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

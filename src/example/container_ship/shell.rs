@@ -238,6 +238,33 @@ impl Member {
         }
     }
 
+    /// The thickness in m of the member's `*SHELL SECTION` in the deck: the equivalent
+    /// thickness, except for the sheer strake, which is written at the side's thickness with
+    /// its membrane stiffness and mass kept (its moduli scaled by [`Member::membrane_ratio`],
+    /// its density by the mass thickness over this one).
+    ///
+    /// Why: ccx joins shells of different thickness at a node by a knot, a rigid body of its
+    /// expanded nodes. Where the shells are coplanar (the side and the sheer strake) those nodes
+    /// lie on one line, the knot's rotation about that line moves none of them, and ccx 2.20
+    /// does not always suppress it: in the 1.6 m full-load deck 38 of the 202 side/sheer knots
+    /// kept it, a degree of freedom with neither stiffness nor mass (K + (2π)²M had 12 and more
+    /// eigenvalues of ~1e-6 against a diagonal of 6e14, each on one of those knots' rotation
+    /// nodes). K − σM is then singular and ARPACK returns 30 modes at the shift with U^T·M·U of
+    /// both signs (docs/container-ship.md). The sheer strake's own plate bending stiffness
+    /// (E t³) is (18/25)² = 0.52 of a 25 mm plate's: local, it does not enter the global modes.
+    pub fn section_thickness(self) -> f64 {
+        match self {
+            Member::SheerStrake => Member::BilgeAndSide.thickness(),
+            other => other.thickness(),
+        }
+    }
+
+    /// The factor on the member's moduli that keeps its membrane stiffness (E·t, G·t) at the
+    /// section thickness: thickness / section thickness (1 but for the sheer strake).
+    pub fn membrane_ratio(self) -> f64 {
+        self.thickness() / self.section_thickness()
+    }
+
     /// Whether the member lies in the plane of a station (bulkheads, floors, webs).
     pub fn is_transverse(self) -> bool {
         matches!(
@@ -260,7 +287,7 @@ impl Member {
 pub enum ShellDensity {
     /// Stations about 4 m apart: for the regeneration test.
     Coarse,
-    /// Stations about 1.6 m apart (~20 000 shells): the bundled model.
+    /// Stations at most 1.5 m apart (20 980 shells, the issue's 20 000 to 60 000).
     Full,
 }
 
@@ -277,7 +304,7 @@ impl ShellDensity {
     pub fn station_spacing(self) -> f64 {
         match self {
             ShellDensity::Coarse => 4.0,
-            ShellDensity::Full => 1.6,
+            ShellDensity::Full => 1.5,
         }
     }
 }
@@ -845,17 +872,24 @@ fn finish(
         "*MATERIAL, NAME=STEEL\n*ELASTIC\n{YOUNGS_MODULUS:.4e}, {POISSON_RATIO}\n*DENSITY\n{STEEL_DENSITY}"
     );
     let shear_modulus = YOUNGS_MODULUS / (2.0 * (1.0 + POISSON_RATIO));
-    for (member, thickness) in THICKNESSES {
+    for (member, _) in THICKNESSES {
         let ratio = member.transverse_ratio();
+        let thickness = member.section_thickness();
         let material = if ratio < 1.0 {
             // Orthotropic in the global axes, 1 = x along the stiffeners, transversely isotropic
             // about x (so the axes of the bilge's inclined plating need no orientation).
             let name = format!("STEEL{}", member.set_name());
-            let (e, g, nu) = (YOUNGS_MODULUS, shear_modulus, POISSON_RATIO);
+            let membrane = member.membrane_ratio();
+            let (e, g, nu) = (
+                YOUNGS_MODULUS * membrane,
+                shear_modulus * membrane,
+                POISSON_RATIO,
+            );
+            let density = STEEL_DENSITY * member.mass_thickness() / thickness;
             let _ = writeln!(
                 s,
                 "*MATERIAL, NAME={name}\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n{e:.4e}, {:.4e}, \
-                 {:.4e}, {nu}, {nu}, {nu}, {:.4e}, {:.4e}\n{:.4e}\n*DENSITY\n{STEEL_DENSITY}",
+                 {:.4e}, {nu}, {nu}, {nu}, {:.4e}, {:.4e}\n{:.4e}\n*DENSITY\n{density}",
                 e * ratio,
                 e * ratio,
                 g * ratio,
@@ -998,6 +1032,7 @@ pub fn panels_inp(mesh: &crate::model::Mesh, title: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::HashMap;
 
     #[test]
     fn deck_carries_the_conditions_weight_and_is_deterministic() {
@@ -1018,7 +1053,7 @@ mod tests {
     #[test]
     fn full_deck_is_about_twenty_thousand_shells_with_every_member() {
         let deck = deck(Condition::FullLoad, ShellDensity::Full).unwrap();
-        assert!((19_000..21_000).contains(&deck.shells), "{}", deck.shells);
+        assert!((20_000..=60_000).contains(&deck.shells), "{}", deck.shells);
         assert_eq!(deck.members.len(), THICKNESSES.len());
         assert_eq!(deck.points.len(), POINT_NAMES.len());
     }
@@ -1033,6 +1068,99 @@ mod tests {
             assert!(!member.is_transverse(), "{member:?}");
         }
         assert_eq!(Member::Girders.transverse_ratio(), 1.0);
+    }
+
+    /// The deck's S4 shells read back from its text: node coordinates by id, and per shell its
+    /// member and node ids.
+    fn shells_of(text: &str) -> (HashMap<u64, [f64; 3]>, Vec<(Member, [u64; 4])>) {
+        let (mut nodes, mut shells) = (HashMap::new(), Vec::new());
+        let mut block: Option<Option<Member>> = None;
+        for line in text.lines() {
+            if line.starts_with("**") {
+                continue;
+            }
+            if let Some(card) = line.strip_prefix('*') {
+                block = if card.starts_with("NODE, NSET") {
+                    Some(None)
+                } else if let Some(set) = card.strip_prefix("ELEMENT, TYPE=S4, ELSET=") {
+                    THICKNESSES
+                        .iter()
+                        .find(|(m, _)| m.set_name() == set)
+                        .map(|(m, _)| Some(*m))
+                } else {
+                    None
+                };
+                continue;
+            }
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            match block {
+                Some(None) => {
+                    let c: Vec<f64> = fields[1..4].iter().map(|f| f.parse().unwrap()).collect();
+                    nodes.insert(fields[0].parse().unwrap(), [c[0], c[1], c[2]]);
+                }
+                Some(Some(member)) => {
+                    let q: Vec<u64> = fields[1..5].iter().map(|f| f.parse().unwrap()).collect();
+                    shells.push((member, [q[0], q[1], q[2], q[3]]));
+                }
+                None => {}
+            }
+        }
+        (nodes, shells)
+    }
+
+    #[test]
+    fn no_knot_of_the_deck_lies_on_a_line() {
+        // ccx expands the shells at a node into one line of nodes per normal and thickness and
+        // joins several lines by a knot. Shells whose normals are within 20° (either sense) and
+        // whose section thicknesses differ would give a knot on one line, whose rotation about
+        // it ccx 2.20 does not always suppress (no stiffness, no mass: the full deck's failed
+        // eigen solutions, Member::section_thickness). So at every node, shells with parallel
+        // normals have one thickness and one sense. Before the sheer strake took the side's
+        // section thickness this failed at the 74 (coarse) and 202 (1.6 m) side/sheer nodes.
+        let cos20 = 20f64.to_radians().cos();
+        for density in [ShellDensity::Coarse, ShellDensity::Full] {
+            let deck = deck(Condition::FullLoad, density).unwrap();
+            let (nodes, shells) = shells_of(&deck.text);
+            assert_eq!(shells.len(), deck.shells);
+            let mut at: HashMap<u64, Vec<([f64; 3], f64, Member)>> = HashMap::new();
+            for (member, q) in &shells {
+                let p = q.map(|n| nodes[&n]);
+                let n = cross(sub(p[2], p[0]), sub(p[3], p[1]));
+                let n = n.map(|c| c / norm(n));
+                for id in q {
+                    at.entry(*id)
+                        .or_default()
+                        .push((n, member.section_thickness(), *member));
+                }
+            }
+            let mut lines = 0;
+            for (id, list) in &at {
+                let (n0, t0, m0) = list[0];
+                let parallel = list.iter().all(|(n, _, _)| dot(*n, n0).abs() > cos20);
+                let one_line = list.iter().all(|(n, t, _)| *t == t0 && dot(*n, n0) > cos20);
+                if parallel && !one_line {
+                    lines += 1;
+                    let other = list.iter().find(|(n, t, _)| *t != t0 || dot(*n, n0) < 0.0);
+                    eprintln!(
+                        "{density:?} node {id}: {m0:?} with {:?}",
+                        other.map(|o| o.2)
+                    );
+                }
+            }
+            assert_eq!(lines, 0, "{density:?}: {lines} knots on a line");
+        }
+    }
+
+    #[test]
+    fn membrane_ratio_is_written_only_into_orthotropic_members() {
+        // The deck scales the moduli by Member::membrane_ratio in the orthotropic materials
+        // only; a member written at another section thickness must be one of them.
+        for (member, _) in THICKNESSES {
+            if member.membrane_ratio() != 1.0 {
+                assert!(member.transverse_ratio() < 1.0, "{member:?}");
+            }
+        }
+        assert!((Member::SheerStrake.membrane_ratio() - 0.025 / 0.018).abs() < 1e-15);
     }
 
     #[test]
