@@ -1070,9 +1070,11 @@ mod tests {
         assert_eq!(Member::Girders.transverse_ratio(), 1.0);
     }
 
-    /// The deck's S4 shells read back from its text: node coordinates by id, and per shell its
-    /// member and node ids.
-    fn shells_of(text: &str) -> (HashMap<u64, [f64; 3]>, Vec<(Member, [u64; 4])>) {
+    /// A deck read back: node coordinates by id, and per S4 shell its member and node ids.
+    type DeckShells = (HashMap<u64, [f64; 3]>, Vec<(Member, [u64; 4])>);
+
+    /// The deck's S4 shells read back from its text.
+    fn shells_of(text: &str) -> DeckShells {
         let (mut nodes, mut shells) = (HashMap::new(), Vec::new());
         let mut block: Option<Option<Member>> = None;
         for line in text.lines() {
