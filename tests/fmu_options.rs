@@ -332,7 +332,10 @@ fn the_options_text_reads_back_and_names_its_errors() {
         ("off", None),
         ("edges", Some(EdgeGrading::default())),
         ("fixed", Some(with(Profile::Fixed { levels: 2 }))),
-        ("edges,band=0.5", Some(with(Profile::GradedEdges { band: 0.5 }))),
+        (
+            "edges,band=0.5",
+            Some(with(Profile::GradedEdges { band: 0.5 })),
+        ),
         ("graded", Some(with(Profile::GRADED))),
         (
             "graded=3",
