@@ -497,3 +497,31 @@ fn the_clis_baked_file_is_accepted_by_the_fmu() {
     assert!(logged(log).contains("no BEM"), "{}", logged(log));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A `wetmodes fmu --bake` whose BEM fails leaves no FMU behind: the archive is written before
+/// the BEM runs, and an unbaked archive at the output path could be taken for the baked one. A
+/// GMRES tolerance of 1e-300, far below round-off, cannot be reached, so the solve fails with
+/// its typed error after its product limit.
+#[test]
+fn a_failed_bake_leaves_no_fmu_behind() {
+    let inputs = PackagingInputs::new("cli-fail", 1012.0);
+    let (dir, _bytes, model_path, library, fmu) = inputs.into_parts();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_wetmodes"))
+        .arg("fmu")
+        .arg(&model_path)
+        .arg("-o")
+        .arg(&fmu)
+        .arg("--library")
+        .arg(&library)
+        .args(["--solver", "iterative=1e-300", "--bake"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("GMRES did not reach the relative residual 1e-300"),
+        "{stderr}"
+    );
+    assert!(!fmu.exists(), "{} was left behind: {stderr}", fmu.display());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -110,22 +110,17 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         &options,
     )?;
     if args.bake {
-        let bytes = std::fs::read(&args.model)
-            .map_err(|e| anyhow!("{}: cannot read the file: {e}", args.model.display()))?;
-        let text = std::str::from_utf8(&bytes)
-            .map_err(|_| anyhow!("{}: not UTF-8 text", args.model.display()))?;
-        let model = Model::from_json(text, &args.model.display().to_string())?;
-        let started = Instant::now();
-        // The FMU's own options, as written to its resources/bem_options.json: the FMU refuses
-        // a baked A of any other options (`baked::a_sha256`).
-        let bem_options = options.applied_to(super::progress::bem_options(options.solver));
-        let baked = BakedAddedMass::compute(&model, &bytes, &bem_options)?;
-        let guid = packaging::bake::bake_fmu(&args.output, &baked)?;
-        eprintln!(
-            "wetmodes: baked the added mass into {} in {:.2} s (guid {guid})",
-            args.output.display(),
-            started.elapsed().as_secs_f64()
-        );
+        if let Err(error) = bake(&args, &options) {
+            // An FMU without the added mass it was asked to carry is not left behind: a later
+            // step could take the unbaked archive for the baked one.
+            if let Err(why) = std::fs::remove_file(&args.output) {
+                eprintln!(
+                    "wetmodes: {}: the unbaked FMU could not be removed: {why}",
+                    args.output.display()
+                );
+            }
+            return Err(error);
+        }
     }
     eprintln!(
         "wrote {} (FMI {}.0, model identifier {identifier}{})",
@@ -136,5 +131,26 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     for path in packaging::osp::write_beside(&args.model, &args.output, &identifier)? {
         eprintln!("wrote {} (OSP-IS ports)", path.display());
     }
+    Ok(())
+}
+
+/// `--bake`: computes A and the wet analysis of `args.model` with the FMU's own `options` (as
+/// written to its resources/bem_options.json: the FMU refuses a baked A of any other options,
+/// `baked::a_sha256`) and adds them to the FMU written at `args.output`.
+fn bake(args: &FmuArgs, options: &BemOptions) -> anyhow::Result<()> {
+    let bytes = std::fs::read(&args.model)
+        .map_err(|e| anyhow!("{}: cannot read the file: {e}", args.model.display()))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|_| anyhow!("{}: not UTF-8 text", args.model.display()))?;
+    let model = Model::from_json(text, &args.model.display().to_string())?;
+    let started = Instant::now();
+    let bem_options = options.applied_to(super::progress::bem_options(options.solver));
+    let baked = BakedAddedMass::compute(&model, &bytes, &bem_options)?;
+    let guid = packaging::bake::bake_fmu(&args.output, &baked)?;
+    eprintln!(
+        "wetmodes: baked the added mass into {} in {:.2} s (guid {guid})",
+        args.output.display(),
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }
