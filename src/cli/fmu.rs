@@ -110,7 +110,7 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         &options,
     )?;
     if args.bake {
-        if let Err(error) = bake(&args, &options) {
+        if let Err(error) = bake(args, &options) {
             // An FMU without the added mass it was asked to carry is not left behind: a later
             // step could take the unbaked archive for the baked one.
             if let Err(why) = std::fs::remove_file(&args.output) {
