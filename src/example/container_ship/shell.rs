@@ -46,6 +46,7 @@ use std::fmt::Write as _;
 use super::hull::{self, DEPTH, LENGTH};
 use super::loading::{Condition, MassItem};
 use super::{GenerateError, draught};
+use crate::geometry::{cross, dot, norm, sub};
 use crate::model::MassProperties;
 
 /// Young's modulus of steel in Pa.
@@ -447,23 +448,6 @@ impl Builder {
         }
         self.elements.push((member, q));
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 /// The section grid node (y, ζ) of column i (−8…8) at level j and station x.
